@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.18)
+project(flexmbd VERSION 0.1 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Debian packages only (see README.md / .ci/install-deps).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# SuiteSparse 5.12 (Debian libsuitesparse-dev): headers in /usr/include/suitesparse.
+find_path(SUITESPARSE_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(lib klu umfpack cholmod amd colamd camd ccolamd btf suitesparseconfig)
+  find_library(SS_${lib} ${lib} REQUIRED)
+  list(APPEND SUITESPARSE_LIBRARIES ${SS_${lib}})
+endforeach()
+
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/*.cpp)
+add_library(flexmbd_core STATIC ${CORE_SOURCES})
+target_include_directories(flexmbd_core PUBLIC ${PROJECT_SOURCE_DIR}/core ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(flexmbd_core PUBLIC Eigen3::Eigen PkgConfig::MUPARSER ${SUITESPARSE_LIBRARIES}
+                      Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(flexmbd_core PRIVATE -Wall -Wextra)
+
+file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/server/*.cpp)
+add_executable(flexmbd ${SERVER_SOURCES})
+target_link_libraries(flexmbd PRIVATE flexmbd_core)
+target_compile_options(flexmbd PRIVATE -Wall -Wextra)
+
+option(FLEXMBD_TESTS "Build tests" ON)
+if(FLEXMBD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+option(FLEXMBD_BENCH "Build benchmarks" ON)
+if(FLEXMBD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(flexmbd_bench ${BENCH_SOURCES})
+target_link_libraries(flexmbd_bench PRIVATE flexmbd_core benchmark::benchmark)
+target_compile_definitions(flexmbd_bench PRIVATE FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

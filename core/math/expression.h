@@ -1,0 +1,40 @@
+// A scalar function of time t read from a model ("100*sin(20*t)", "t < 0.5 ? 1 : 0"),
+// evaluated with muParser. Constants: pi. Functions: muParser's built-ins (sin, cos, exp,
+// sqrt, abs, min, max, ...).
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace flexmbd {
+
+class Expression {
+ public:
+  // Throws std::invalid_argument with muParser's message when `text` is not a valid
+  // expression of t.
+  explicit Expression(const std::string& text);
+  Expression(const Expression& other);
+  Expression& operator=(const Expression& other);
+  ~Expression();
+
+  // Value at time t (s).
+  double operator()(double t) const;
+  // First and second time derivatives by central differences (5-point stencils).
+  double dt(double t) const;
+  double dt2(double t) const;
+  // True when the text is a plain number (derivatives are zero).
+  bool isConstant() const { return constant_; }
+  const std::string& text() const { return text_; }
+
+  // Empty string when `text` is a valid expression of t, else the reason.
+  static std::string check(const std::string& text);
+
+ private:
+  struct Impl;
+  std::string text_;
+  bool constant_ = false;
+  double constant_value_ = 0.0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace flexmbd
