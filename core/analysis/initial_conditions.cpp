@@ -1,0 +1,100 @@
+#include "analysis/initial_conditions.h"
+
+#include <sstream>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/QR>
+
+#include "integrators/accelerations.h"
+#include "integrators/integrator.h"
+
+namespace flexmbd {
+
+namespace {
+
+// Phi_q (m x n) from the KKT pattern assembled at the last evaluation.
+SparseMatrix constraintJacobian(MultibodySystem& sys) {
+  const int n = sys.numCoordinates(), m = sys.numConstraints();
+  const VecX zn = VecX::Zero(n), zm = VecX::Zero(m);
+  sys.assembleKkt(zn, zm, KktCoefficients{});
+  return sys.kkt().block(n, 0, m, n);
+}
+
+// Names the rows of Phi_q that depend on earlier ones (rank-revealing QR of Phi_q^T).
+std::string redundantRows(MultibodySystem& sys, const SparseMatrix& J) {
+  const MatX JT = MatX(J).transpose();
+  Eigen::ColPivHouseholderQR<MatX> qr(JT);
+  qr.setThreshold(1e-9);
+  std::ostringstream out;
+  const auto& perm = qr.colsPermutation().indices();
+  for (int k = static_cast<int>(qr.rank()); k < perm.size(); ++k)
+    out << (k > qr.rank() ? "; " : "") << sys.rowOwner(perm[k]);
+  return out.str();
+}
+
+// Factors Phi_q Phi_q^T with CHOLMOD; throws naming the redundant rows when singular.
+void factorGram(MultibodySystem& sys, const SparseMatrix& J,
+                Eigen::CholmodSupernodalLLT<SparseMatrix>& llt) {
+  const SparseMatrix JJt = J * SparseMatrix(J.transpose());
+  llt.compute(JJt);
+  if (llt.info() != Eigen::Success) {
+    const std::string rows = J.rows() <= 3000 ? redundantRows(sys, J) : "";
+    throw std::runtime_error("redundant or degenerate constraints at t = 0" +
+                             (rows.empty() ? std::string() : ": " + rows) +
+                             " (remove them or use joints with fewer equations)");
+  }
+}
+
+}  // namespace
+
+InitialConditionsReport consistentInitialConditions(MultibodySystem& sys, State& s,
+                                                    const std::string& linear_solver,
+                                                    double tolerance) {
+  InitialConditionsReport report;
+  const int m = sys.numConstraints();
+  sys.initialState(s.q, s.v);
+  s.a = VecX::Zero(sys.numCoordinates());
+  s.lambda = VecX::Zero(m);
+  if (m > 0) {
+    Eigen::CholmodSupernodalLLT<SparseMatrix> llt;
+    const VecX q0 = s.q, v0 = s.v;
+    // Positions: dq = -Phi_q^T (Phi_q Phi_q^T)^-1 Phi, Newton until |Phi| <= tolerance.
+    for (;; ++report.iterations) {
+      sys.evaluate(s.t, s.q, s.v);
+      const SparseMatrix J = constraintJacobian(sys);
+      // Redundancy by a rank-revealing QR (exact rank deficiency can slip through Cholesky).
+      if (report.iterations == 0 && m <= 3000) {
+        const std::string rows = redundantRows(sys, J);
+        if (!rows.empty())
+          throw std::runtime_error("redundant constraints at t = 0: " + rows +
+                                   " (remove them or use joints with fewer equations)");
+      }
+      factorGram(sys, J, llt);
+      if (sys.phi().lpNorm<Eigen::Infinity>() <= tolerance) break;
+      if (report.iterations >= 50 || !s.q.allFinite())
+        throw std::runtime_error("the joints cannot be assembled at t = 0 (|Phi| = " +
+                                 std::to_string(sys.phi().lpNorm<Eigen::Infinity>()) +
+                                 " after 50 Newton iterations): check joint points and axes");
+      s.q -= J.transpose() * VecX(llt.solve(sys.phi()));
+    }
+    // Velocities: dv = -Phi_q^T (Phi_q Phi_q^T)^-1 (Phi_q v + Phi_t).
+    VecX cv(m);
+    sys.constraintJacobianTimes(s.v, cv);
+    cv += sys.phiT();
+    const SparseMatrix J = constraintJacobian(sys);
+    s.v -= J.transpose() * VecX(llt.solve(cv));
+    report.position_correction = (s.q - q0).lpNorm<Eigen::Infinity>();
+    report.velocity_correction = (s.v - v0).lpNorm<Eigen::Infinity>();
+  }
+  // Accelerations and multipliers from Eq. (9).
+  AccelerationSolver acc;
+  acc.initialize(sys, linear_solver);
+  try {
+    acc.solve(sys, s.t, s.q, s.v, s.a, s.lambda);
+  } catch (const StepFailure& e) {
+    throw std::runtime_error(e.what());
+  }
+  return report;
+}
+
+}  // namespace flexmbd

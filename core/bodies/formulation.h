@@ -1,0 +1,106 @@
+// The one interface every body formulation implements (rigid, ground; modal and ANCF later).
+// A body owns a contiguous block of the generalized coordinates q (and of v = q_dot).
+// It answers for its mass and internal forces (the body's part of Eq. (9)) and for the
+// kinematics of its markers: material points with a frame, resolved once at compile time.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace flexmbd {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using VecX = Eigen::VectorXd;
+using MatX = Eigen::MatrixXd;
+using CRefVec = Eigen::Ref<const VecX>;
+using RefVec = Eigen::Ref<VecX>;
+using RefMat = Eigen::Ref<MatX>;
+
+// A material point and frame, as given by the model at t = 0 (world coordinates).
+struct MarkerSpec {
+  Vec3 p_W = Vec3::Zero();          // position in world at t = 0
+  Mat3 R_W = Mat3::Identity();      // frame axes (columns) in world at t = 0
+  double s = -1;                    // beams: fraction of length (or -1)
+  double u = -1, v = -1;            // plates: fractions (or -1)
+};
+
+// What a kinematic query is about: the marker's position, or one of its frame axes.
+enum class Quantity { Position = 0, AxisX = 1, AxisY = 2, AxisZ = 3 };
+
+class Body {
+ public:
+  virtual ~Body() = default;
+
+  const std::string& name() const { return name_; }
+  // Offset of the body's coordinates in q (set by the compiler).
+  int offset() const { return offset_; }
+  void setOffset(int offset) { offset_ = offset; }
+
+  virtual int size() const = 0;
+  virtual std::string formulation() const = 0;
+
+  // Initial coordinates and velocities of this body (segments of q, v).
+  virtual void initialState(RefVec q, RefVec v) const = 0;
+
+  // Adds a marker and returns its id. Throws std::invalid_argument if it cannot lie on the body.
+  virtual int addMarker(const MarkerSpec& m) = 0;
+
+  // Value x (world) of a marker quantity, its Jacobian J = dx/dq (3 x size) and
+  // Jv = d(J(q) v)/dq (3 x size), so that x_ddot = J a + Jv v.
+  virtual void kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec& v,
+                          Vec3& x, RefMat J, RefMat Jv) const = 0;
+  // Adds d(J(q)^T f)/dq (size x size) to H for a fixed world vector f.
+  virtual void addKinematicsHessian(Quantity what, int marker, const CRefVec& q, const Vec3& f,
+                                    RefMat H) const = 0;
+  // Angular velocity Jacobian of the marker frame: omega_W = Jw v (3 x size).
+  virtual void angularJacobian(int marker, const CRefVec& q, RefMat Jw) const = 0;
+  // Adds d(Jw(q)^T T)/dq (size x size) to H for a fixed world torque T.
+  virtual void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const = 0;
+  // Force F and torque T (world) at a marker that together produce the generalized force Q
+  // on this body (used for joint reactions). Returns false if the body cannot say.
+  virtual bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const {
+    (void)marker, (void)q, (void)Q, (void)F, (void)T;
+    return false;
+  }
+
+  // Adds the body's own generalized forces (gravity g, quadratic velocity, elastic, damping).
+  virtual void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const = 0;
+  // Adds M(q) a.
+  virtual void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const = 0;
+  // Adds cM M + cK d(M a - Q)/dq + cC d(-Q)/dv (size x size) at (q, v, a) to out.
+  virtual void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a,
+                                  const Vec3& g, double cM, double cK, double cC,
+                                  RefMat out) const = 0;
+
+  // Energies (J): kinetic, gravitational potential, strain.
+  virtual double kineticEnergy(const CRefVec& q, const CRefVec& v) const = 0;
+  virtual double potentialEnergy(const CRefVec& q, const Vec3& g) const = 0;
+  virtual double strainEnergy(const CRefVec& q) const { (void)q; return 0.0; }
+
+  // Frame pose for orientation sensors and streaming; false if the body has no frame.
+  virtual bool framePose(const CRefVec& q, Vec3& r, Eigen::Vector4d& quat) const {
+    (void)q, (void)r, (void)quat;
+    return false;
+  }
+
+  // Number of intrinsic constraints (e.g. Euler parameter normalization) and their terms:
+  // Phi (rows), Phi_q (rows x size), gamma (rows) and adds d(Phi_q^T lambda)/dq to H.
+  virtual int intrinsicRows() const { return 0; }
+  virtual void intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec phi, RefMat Phi_q,
+                                    RefVec gamma) const {
+    (void)q, (void)v, (void)phi, (void)Phi_q, (void)gamma;
+  }
+  virtual void addIntrinsicHessian(const CRefVec& lambda, RefMat H) const { (void)lambda, (void)H; }
+
+ protected:
+  explicit Body(std::string name) : name_(std::move(name)) {}
+
+ private:
+  std::string name_;
+  int offset_ = 0;
+};
+
+}  // namespace flexmbd

@@ -1,0 +1,126 @@
+#include "bodies/registry.h"
+
+#include <cmath>
+
+#include "bodies/rigid/rigid_body.h"
+#include "math/euler.h"
+
+namespace flexmbd {
+
+namespace {
+
+Vec3 vec(const spec::Vec3& a) { return Vec3(a[0], a[1], a[2]); }
+
+// Area and second moments of area (Iy about width, Iz about up) of a beam section.
+void sectionProperties(const spec::Section& s, double& A, double& Iy, double& Iz) {
+  if (s.shape == "rectangle") {
+    A = s.width * s.height;
+    Iy = s.width * std::pow(s.height, 3) / 12;
+    Iz = s.height * std::pow(s.width, 3) / 12;
+  } else if (s.shape == "circle") {
+    A = M_PI * s.diameter * s.diameter / 4;
+    Iy = Iz = M_PI * std::pow(s.diameter, 4) / 64;
+  } else {
+    A = s.area;
+    Iy = s.Iy;
+    Iz = s.Iz;
+  }
+}
+
+// Inertia about the CM from the second-moment tensor S = int rho d d^T dV: I = tr(S) 1 - S.
+Mat3 inertiaFromSecondMoment(const Mat3& S) { return S.trace() * Mat3::Identity() - S; }
+
+// Mass properties of a rigid body given by its shape and density (body axes).
+bool shapeMassProperties(const spec::Body& b, double& m, Mat3& J) {
+  const double rho = *b.density;
+  const spec::Shape& s = b.shape;
+  if (s.type == "sphere") {
+    m = rho * 4.0 / 3.0 * M_PI * std::pow(s.radius, 3);
+    J = Mat3::Identity() * 0.4 * m * s.radius * s.radius;
+  } else if (s.type == "box") {
+    m = rho * s.size[0] * s.size[1] * s.size[2];
+    const Vec3 d2 = vec(s.size).cwiseAbs2();
+    J = (Vec3(d2[1] + d2[2], d2[0] + d2[2], d2[0] + d2[1]) * (m / 12)).asDiagonal();
+  } else if (s.type == "cylinder") {
+    m = rho * M_PI * s.radius * s.radius * s.length;
+    const double t = m * (3 * s.radius * s.radius + s.length * s.length) / 12;
+    J = Vec3(t, t, 0.5 * m * s.radius * s.radius).asDiagonal();
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::unique_ptr<Body> makeRigid(const spec::Body& b, std::vector<spec::Issue>& errors) {
+  RigidBodyData d;
+  if (b.mass && b.inertia) {
+    d.mass = *b.mass;
+    d.inertia = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(b.inertia->data());
+  } else if (b.density && !shapeMassProperties(b, d.mass, d.inertia)) {
+    errors.push_back({b.path, "needs mass and inertia, or shape and density"});
+    return nullptr;
+  }
+  d.r0 = vec(b.position);
+  d.p0 = Eigen::Vector4d(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
+  d.v0 = vec(b.velocity);
+  d.omega0 = vec(b.angular_velocity);
+  return std::make_unique<RigidBody>(b.name, d);
+}
+
+// A beam or plate as one rigid body: CM at the centroid, axes = referenceFrame().
+std::unique_ptr<Body> makeRigidContinuum(const spec::Body& b) {
+  const Mat3 R = referenceFrame(b);
+  const double rho = b.material.density;
+  RigidBodyData d;
+  Mat3 S;  // second-moment tensor about the CM, world axes
+  if (b.type == spec::BodyType::Beam) {
+    const Vec3 axis = vec(b.to) - vec(b.from);
+    const double L = axis.norm();
+    double A, Iy, Iz;
+    sectionProperties(b.section, A, Iy, Iz);
+    d.mass = rho * A * L;
+    S = d.mass * L * L / 12 * R.col(0) * R.col(0).transpose() +
+        rho * L * (Iy * R.col(2) * R.col(2).transpose() + Iz * R.col(1) * R.col(1).transpose());
+    d.r0 = 0.5 * (vec(b.from) + vec(b.to));
+  } else {
+    const Vec3 u = vec(b.u), v = vec(b.v);
+    const double area = u.cross(v).norm();
+    d.mass = rho * area * b.thickness;
+    S = d.mass / 12 *
+        (u * u.transpose() + v * v.transpose() + b.thickness * b.thickness * R.col(2) *
+                                                     R.col(2).transpose());
+    d.r0 = vec(b.origin) + 0.5 * (u + v);
+  }
+  d.inertia = R.transpose() * inertiaFromSecondMoment(S) * R;
+  d.p0 = euler::fromMatrix(R);
+  d.v0 = vec(b.velocity);
+  d.omega0 = vec(b.angular_velocity);
+  return std::make_unique<RigidBody>(b.name, d, "rigid");
+}
+
+}  // namespace
+
+Mat3 referenceFrame(const spec::Body& b) {
+  Vec3 x, z;
+  if (b.type == spec::BodyType::Beam) {
+    x = (vec(b.to) - vec(b.from)).normalized();
+    z = vec(b.up);
+  } else {
+    x = vec(b.u).normalized();
+    z = vec(b.u).cross(vec(b.v));
+  }
+  z = (z - z.dot(x) * x).normalized();
+  Mat3 R;
+  R << x, z.cross(x), z;
+  return R;
+}
+
+std::unique_ptr<Body> makeBody(const spec::Body& b, std::vector<spec::Issue>& errors) {
+  if (b.type == spec::BodyType::Rigid) return makeRigid(b, errors);
+  if (b.formulation.type == "rigid") return makeRigidContinuum(b);
+  errors.push_back({b.path + ".formulation.type",
+                    "formulation '" + b.formulation.type + "' is not available yet (rigid only)"});
+  return nullptr;
+}
+
+}  // namespace flexmbd

@@ -1,0 +1,143 @@
+#include "bodies/rigid/rigid_body.h"
+
+namespace flexmbd {
+
+using euler::Vec4;
+
+namespace {
+Vec4 quat(const CRefVec& q) { return q.segment<4>(3); }
+}  // namespace
+
+RigidBody::RigidBody(std::string name, const RigidBodyData& data, std::string formulation)
+    : Body(std::move(name)), data_(data), formulation_(std::move(formulation)) {
+  data_.p0.normalize();
+}
+
+void RigidBody::initialState(RefVec q, RefVec v) const {
+  q.head<3>() = data_.r0;
+  q.segment<4>(3) = data_.p0;
+  v.head<3>() = data_.v0;
+  // omega_W = 2 E p_dot and E E^T = I, p^T p_dot = 0  =>  p_dot = E^T omega_W / 2.
+  v.segment<4>(3) = 0.5 * euler::E(data_.p0).transpose() * data_.omega0;
+}
+
+int RigidBody::addMarker(const MarkerSpec& m) {
+  const Mat3 A0 = euler::A(data_.p0);
+  s_B_.push_back(A0.transpose() * (m.p_W - data_.r0));
+  R_B_.push_back(A0.transpose() * m.R_W);
+  return static_cast<int>(s_B_.size()) - 1;
+}
+
+Vec3 RigidBody::local(Quantity what, int marker) const {
+  if (what == Quantity::Position) return s_B_[marker];
+  return R_B_[marker].col(static_cast<int>(what) - 1);
+}
+
+void RigidBody::kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec& v,
+                           Vec3& x, RefMat J, RefMat Jv) const {
+  const Vec4 p = quat(q);
+  const Vec4 pd = v.segment<4>(3);
+  const Vec3 s = local(what, marker);
+  const bool point = what == Quantity::Position;
+  // x = r + A s (point) or A u (axis); A s is quadratic in p, so d(J v)/dp = Jp(p_dot, s).
+  x = euler::A(p) * s;
+  if (point) x += q.head<3>();
+  J.leftCols<3>() = point ? Mat3::Identity() : Mat3::Zero();
+  J.rightCols<4>() = euler::Jp(p, s);
+  Jv.leftCols<3>().setZero();
+  Jv.rightCols<4>() = euler::Jp(pd, s);
+}
+
+void RigidBody::addKinematicsHessian(Quantity what, int marker, const CRefVec&, const Vec3& f,
+                                     RefMat H) const {
+  H.bottomRightCorner<4, 4>() += euler::JpHessian(local(what, marker), f);
+}
+
+void RigidBody::angularJacobian(int, const CRefVec& q, RefMat Jw) const {
+  Jw.leftCols<3>().setZero();
+  Jw.rightCols<4>() = 2 * euler::E(quat(q));
+}
+
+void RigidBody::addAngularHessian(int, const CRefVec&, const Vec3& T, RefMat H) const {
+  H.bottomRightCorner<4, 4>() += 2 * euler::LE(T);
+}
+
+bool RigidBody::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const {
+  // Q = [F; Jp(p, s)^T F + 2 E^T T] and E E^T = I  =>  T = E (Q_p - Jp^T F) / 2.
+  const Vec4 p = quat(q);
+  F = Q.head<3>();
+  const Vec4 Qp = Q.segment<4>(3) - euler::Jp(p, s_B_[marker]).transpose() * F;
+  T = 0.5 * euler::E(p) * Qp;
+  return true;
+}
+
+void RigidBody::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
+  const Vec4 p = quat(q);
+  const Vec4 pd = v.segment<4>(3);
+  Q.head<3>() += data_.mass * g;
+  // Quadratic velocity force of the Euler parameter form: 8 G(p_dot)^T J G(p_dot) p.
+  const euler::Mat34 Gd = euler::G(pd);
+  Q.segment<4>(3) += 8 * Gd.transpose() * (data_.inertia * (Gd * p));
+}
+
+void RigidBody::addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const {
+  const euler::Mat34 G = euler::G(quat(q));
+  out.head<3>() += data_.mass * a.head<3>();
+  out.segment<4>(3) += 4 * G.transpose() * (data_.inertia * (G * a.segment<4>(3)));
+}
+
+void RigidBody::addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a,
+                                   const Vec3&, double cM, double cK, double cC,
+                                   RefMat out) const {
+  const Vec4 p = quat(q);
+  const Vec4 pd = v.segment<4>(3);
+  const Vec4 pdd = a.segment<4>(3);
+  const Mat3& J = data_.inertia;
+  const euler::Mat34 G = euler::G(p);
+  const euler::Mat34 Gd = euler::G(pd);
+  auto block = out.bottomRightCorner<4, 4>();
+  // Mass matrix.
+  out.topLeftCorner<3, 3>().diagonal().array() += cM * data_.mass;
+  block += cM * 4 * G.transpose() * J * G;
+  if (cK != 0.0) {
+    // d(4 G^T J G p_dd)/dp = 4 L(J G p_dd) - 4 G^T J G(p_dd);  d(Q_v)/dp = 8 Gd^T J Gd.
+    block += cK * (4 * euler::L(J * (G * pdd)) - 4 * G.transpose() * J * euler::G(pdd) -
+                   8 * Gd.transpose() * J * Gd);
+  }
+  if (cC != 0.0) {
+    // Q_v = 8 Gd^T u with u = J Gd p:  dQ_v/dp_dot = 8 L(u) - 8 Gd^T J G(p).
+    const Vec3 u = J * (Gd * p);
+    block -= cC * (8 * euler::L(u) - 8 * Gd.transpose() * J * G);
+  }
+}
+
+double RigidBody::kineticEnergy(const CRefVec& q, const CRefVec& v) const {
+  const Vec3 omega_B = 2 * euler::G(quat(q)) * v.segment<4>(3);
+  return 0.5 * data_.mass * v.head<3>().squaredNorm() + 0.5 * omega_B.dot(data_.inertia * omega_B);
+}
+
+double RigidBody::potentialEnergy(const CRefVec& q, const Vec3& g) const {
+  return -data_.mass * g.dot(q.head<3>());
+}
+
+bool RigidBody::framePose(const CRefVec& q, Vec3& r, Eigen::Vector4d& p) const {
+  r = q.head<3>();
+  p = quat(q);
+  return true;
+}
+
+void RigidBody::intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec phi, RefMat Phi_q,
+                                     RefVec gamma) const {
+  const Vec4 p = quat(q);
+  const Vec4 pd = v.segment<4>(3);
+  phi[0] = p.squaredNorm() - 1.0;
+  Phi_q.setZero();
+  Phi_q.block<1, 4>(0, 3) = 2 * p.transpose();
+  gamma[0] = -2 * pd.squaredNorm();
+}
+
+void RigidBody::addIntrinsicHessian(const CRefVec& lambda, RefMat H) const {
+  H.bottomRightCorner<4, 4>().diagonal().array() += 2 * lambda[0];
+}
+
+}  // namespace flexmbd

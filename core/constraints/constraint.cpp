@@ -1,0 +1,166 @@
+#include "constraints/constraint.h"
+
+#include <cmath>
+
+namespace flexmbd {
+
+namespace {
+int rowCount(RowKind k) { return k == RowKind::Point ? 3 : 1; }
+}  // namespace
+
+Constraint::Constraint(std::string name, std::string type, Body* a, int marker_a, Body* b,
+                       int marker_b, std::vector<ConstraintRow> rows)
+    : name_(std::move(name)), type_(std::move(type)), a_(a), b_(b), ma_(marker_a),
+      mb_(marker_b), rows_(std::move(rows)) {
+  for (const auto& r : rows_) rows_count_ += rowCount(r.kind);
+  const int n = pairSize();
+  for (auto& k : kin_) {
+    k.J = MatX::Zero(3, n);
+    k.Jv = MatX::Zero(3, n);
+  }
+  v_ab_ = VecX::Zero(n);
+}
+
+// Values and Jacobians of both markers' positions and axes, over [q_a, q_b].
+void Constraint::evalKinematics(const PairState& s) {
+  const int na = a_->size(), nb = b_->size();
+  v_ab_.head(na) = s.va;
+  v_ab_.tail(nb) = s.vb;
+  for (int side = 0; side < 2; ++side) {
+    const bool on_a = side == 0;
+    Body& body = on_a ? *a_ : *b_;
+    const int col = on_a ? 0 : na, n = on_a ? na : nb;
+    for (int k = 0; k < 4; ++k) {
+      Kin& q = kin(on_a, static_cast<Quantity>(k));
+      body.kinematics(static_cast<Quantity>(k), on_a ? ma_ : mb_, on_a ? s.qa : s.qb,
+                      on_a ? s.va : s.vb, q.x, q.J.middleCols(col, n), q.Jv.middleCols(col, n));
+    }
+  }
+}
+
+void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
+  evalKinematics(s);
+  const VecX& v = v_ab_;
+  const Kin& pa = kin(true, Quantity::Position);
+  const Kin& pb = kin(false, Quantity::Position);
+  const Vec3 d = pa.x - pb.x;
+  const MatX Jd = pa.J - pb.J;
+  const Vec3 dd = Jd * v;
+  const Vec3 ddq = (pa.Jv - pb.Jv) * v;  // d_ddot minus Jd a
+  int i = 0;
+  for (const auto& r : rows_) {
+    switch (r.kind) {
+      case RowKind::Point:
+        out.phi.segment<3>(i) = d;
+        out.J.middleRows(i, 3) = Jd;
+        out.phi_t.segment<3>(i).setZero();
+        out.gamma.segment<3>(i) = -ddq;
+        break;
+      case RowKind::Dot1: {
+        const Kin& u = kin(true, r.axis_a);
+        const Kin& w = kin(false, r.axis_b);
+        out.phi[i] = u.x.dot(w.x);
+        out.J.row(i) = w.x.transpose() * u.J + u.x.transpose() * w.J;
+        out.phi_t[i] = 0.0;
+        out.gamma[i] = -(w.x.dot(u.Jv * v) + u.x.dot(w.Jv * v) + 2 * (u.J * v).dot(w.J * v));
+        break;
+      }
+      case RowKind::Dot2: {
+        const Kin& w = kin(false, r.axis_b);
+        const double st = r.drive ? (*r.drive)(t) : 0.0;
+        out.phi[i] = w.x.dot(d) - r.offset - st;
+        out.J.row(i) = d.transpose() * w.J + w.x.transpose() * Jd;
+        out.phi_t[i] = r.drive ? -r.drive->dt(t) : 0.0;
+        out.gamma[i] = -(d.dot(w.Jv * v) + w.x.dot(ddq) + 2 * (w.J * v).dot(dd)) +
+                       (r.drive ? r.drive->dt2(t) : 0.0);
+        break;
+      }
+      case RowKind::Angle: {
+        // Phi = x_a . (c y_b - s x_b) = sin(theta_actual - theta(t)).
+        const double th = (*r.drive)(t), thd = r.drive->dt(t), thdd = r.drive->dt2(t);
+        const double c = std::cos(th), sn = std::sin(th);
+        const Kin& xa = kin(true, Quantity::AxisX);
+        const Kin& xb = kin(false, Quantity::AxisX);
+        const Kin& yb = kin(false, Quantity::AxisY);
+        const Vec3 w = c * yb.x - sn * xb.x;
+        const MatX Jw = c * yb.J - sn * xb.J;
+        const Vec3 w_t = -(sn * yb.x + c * xb.x) * thd;
+        const Vec3 w_tt = -(c * yb.x - sn * xb.x) * thd * thd - (sn * yb.x + c * xb.x) * thdd;
+        const Vec3 xad = xa.J * v;
+        out.phi[i] = xa.x.dot(w);
+        out.J.row(i) = w.transpose() * xa.J + xa.x.transpose() * Jw;
+        out.phi_t[i] = xa.x.dot(w_t);
+        const double quad = w.dot(xa.Jv * v) + xa.x.dot((c * yb.Jv - sn * xb.Jv) * v) +
+                            2 * xad.dot(Jw * v);
+        const double mixed = w_t.dot(xad) - xa.x.dot(((sn * yb.J + c * xb.J) * v) * thd);
+        out.gamma[i] = -quad - 2 * mixed - xa.x.dot(w_tt);
+        break;
+      }
+    }
+    i += rowCount(r.kind);
+  }
+}
+
+void Constraint::addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f,
+                                RefMat H) {
+  const int na = a_->size(), nb = b_->size();
+  if (on_a)
+    a_->addKinematicsHessian(q, ma_, s.qa, f, H.topLeftCorner(na, na));
+  else
+    b_->addKinematicsHessian(q, mb_, s.qb, f, H.bottomRightCorner(nb, nb));
+}
+
+void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda, RefMat H) {
+  evalKinematics(s);
+  const Kin& pa = kin(true, Quantity::Position);
+  const Kin& pb = kin(false, Quantity::Position);
+  const Vec3 d = pa.x - pb.x;
+  int i = 0;
+  for (const auto& r : rows_) {
+    switch (r.kind) {
+      case RowKind::Point: {
+        const Vec3 l = lambda.segment<3>(i);
+        addBodyHessian(true, Quantity::Position, s, l, H);
+        addBodyHessian(false, Quantity::Position, s, -l, H);
+        break;
+      }
+      case RowKind::Dot1: {
+        const double l = lambda[i];
+        const Kin& u = kin(true, r.axis_a);
+        const Kin& w = kin(false, r.axis_b);
+        H += l * (u.J.transpose() * w.J + w.J.transpose() * u.J);
+        addBodyHessian(true, r.axis_a, s, l * w.x, H);
+        addBodyHessian(false, r.axis_b, s, l * u.x, H);
+        break;
+      }
+      case RowKind::Dot2: {
+        const double l = lambda[i];
+        const Kin& w = kin(false, r.axis_b);
+        const MatX Jd = pa.J - pb.J;
+        H += l * (w.J.transpose() * Jd + Jd.transpose() * w.J);
+        addBodyHessian(false, r.axis_b, s, l * d, H);
+        addBodyHessian(true, Quantity::Position, s, l * w.x, H);
+        addBodyHessian(false, Quantity::Position, s, -l * w.x, H);
+        break;
+      }
+      case RowKind::Angle: {
+        const double l = lambda[i];
+        const double th = (*r.drive)(t);
+        const double c = std::cos(th), sn = std::sin(th);
+        const Kin& xa = kin(true, Quantity::AxisX);
+        const Kin& xb = kin(false, Quantity::AxisX);
+        const Kin& yb = kin(false, Quantity::AxisY);
+        const Vec3 w = c * yb.x - sn * xb.x;
+        const MatX Jw = c * yb.J - sn * xb.J;
+        H += l * (xa.J.transpose() * Jw + Jw.transpose() * xa.J);
+        addBodyHessian(true, Quantity::AxisX, s, l * w, H);
+        addBodyHessian(false, Quantity::AxisY, s, l * c * xa.x, H);
+        addBodyHessian(false, Quantity::AxisX, s, -l * sn * xa.x, H);
+        break;
+      }
+    }
+    i += rowCount(r.kind);
+  }
+}
+
+}  // namespace flexmbd

@@ -1,0 +1,79 @@
+// A joint between two bodies a and b (either may be the ground), as a list of scalar
+// equations Phi(q, t) = 0 built from the classic primitives (Haug 1989, ch. 9):
+//   point   p_a - p_b = 0 (3 rows)
+//   dot1    u_a . w_b = 0 (two body-fixed axes stay perpendicular)
+//   dot2    w_b . (p_a - p_b) = c0 + s(t) (a point stays in a plane / moves as prescribed)
+//   angle   sin(theta - theta(t)) = 0 about a joint axis (prescribed rotation)
+// Each row gives Phi, Phi_q, Phi_t, gamma (Eq. (9) right-hand side) and d(Phi_q^T lambda)/dq.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bodies/formulation.h"
+#include "math/expression.h"
+
+namespace flexmbd {
+
+// Coordinates and velocities of the two bodies of a constraint or force element.
+struct PairState {
+  CRefVec qa, qb, va, vb;
+};
+
+// Terms of a constraint at one (t, q, v); J is rows x (size_a + size_b).
+struct ConstraintTerms {
+  VecX phi, phi_t, gamma;
+  MatX J;
+};
+
+enum class RowKind { Point, Dot1, Dot2, Angle };
+
+struct ConstraintRow {
+  RowKind kind = RowKind::Point;
+  Quantity axis_a = Quantity::AxisX;  // dot1: axis on a
+  Quantity axis_b = Quantity::AxisZ;  // dot1, dot2: axis on b
+  double offset = 0.0;                // dot2: c0
+  std::optional<Expression> drive;    // dot2 s(t), angle theta(t)
+};
+
+class Constraint final {
+ public:
+  Constraint(std::string name, std::string type, Body* a, int marker_a, Body* b, int marker_b,
+             std::vector<ConstraintRow> rows);
+
+  const std::string& name() const { return name_; }
+  const std::string& type() const { return type_; }
+  Body& bodyA() const { return *a_; }
+  Body& bodyB() const { return *b_; }
+  int markerA() const { return ma_; }
+  int markerB() const { return mb_; }
+  int rows() const { return rows_count_; }
+  int pairSize() const { return a_->size() + b_->size(); }
+
+  // Fills out (sized by the caller: rows, rows x pairSize).
+  void evaluate(double t, const PairState& s, ConstraintTerms& out);
+  // Adds d(Phi_q^T lambda)/dq (pairSize x pairSize) to H.
+  void addHessian(double t, const PairState& s, const CRefVec& lambda, RefMat H);
+
+ private:
+  struct Kin {  // a marker quantity over the pair's coordinates
+    Vec3 x;
+    MatX J, Jv;
+  };
+  void evalKinematics(const PairState& s);
+  Kin& kin(bool on_a, Quantity q) { return kin_[(on_a ? 0 : 4) + static_cast<int>(q)]; }
+  void addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f, RefMat H);
+
+  std::string name_, type_;
+  Body* a_;
+  Body* b_;
+  int ma_, mb_;
+  std::vector<ConstraintRow> rows_;
+  int rows_count_ = 0;
+  Kin kin_[8];
+  VecX v_ab_;
+};
+
+}  // namespace flexmbd

@@ -1,0 +1,20 @@
+// Joint registry: builds a Constraint's rows for each joint type of the model format.
+#pragma once
+
+#include <memory>
+
+#include "constraints/constraint.h"
+#include "model/spec.h"
+
+namespace flexmbd {
+
+// World frame of a joint at t = 0 for `type` and `axis` (z along the joint axis).
+Mat3 jointFrame(const spec::Joint& joint);
+
+// Builds the joint between markers already added on a and b (frames = jointFrame()).
+// c0 is the dot2 offset measured at t = 0 (motion along an axis). Throws
+// std::invalid_argument (bad expression).
+std::unique_ptr<Constraint> makeJoint(const spec::Joint& joint, Body* a, int marker_a, Body* b,
+                                      int marker_b, double c0);
+
+}  // namespace flexmbd

@@ -1,0 +1,49 @@
+// Force elements between two bodies a and b (b is the ground for point forces and torques).
+// Each adds its generalized force Q over [q_a, q_b] and its Jacobians
+// -dQ/dq and -dQ/dv for the implicit integrators.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "constraints/constraint.h"  // PairState
+#include "math/expression.h"
+#include "model/spec.h"
+
+namespace flexmbd {
+
+class ForceElement {
+ public:
+  virtual ~ForceElement() = default;
+  const std::string& name() const { return name_; }
+  Body& bodyA() const { return *a_; }
+  Body& bodyB() const { return *b_; }
+  int pairSize() const { return a_->size() + b_->size(); }
+
+  // Adds the generalized force (pairSize) at time t (s).
+  virtual void addForces(double t, const PairState& s, RefVec Q) = 0;
+  // Adds cK (-dQ/dq) + cC (-dQ/dv) (pairSize x pairSize).
+  virtual void addJacobian(double t, const PairState& s, double cK, double cC, RefMat out) = 0;
+  // Potential energy stored in the element (J); 0 for applied loads.
+  virtual double potentialEnergy(const PairState& s) { (void)s; return 0.0; }
+
+ protected:
+  ForceElement(std::string name, Body* a, Body* b) : name_(std::move(name)), a_(a), b_(b) {}
+  std::string name_;
+  Body* a_;
+  Body* b_;
+};
+
+// A force of magnitude value(t) along a fixed world direction at a marker of a.
+std::unique_ptr<ForceElement> makePointForce(const std::string& name, Body* a, int marker,
+                                             const Vec3& direction, const std::string& value,
+                                             Body* ground);
+// A torque value(t) about a fixed world axis on a body (marker frame of a).
+std::unique_ptr<ForceElement> makeTorque(const std::string& name, Body* a, int marker,
+                                         const Vec3& axis, const std::string& value, Body* ground);
+// A linear spring-damper between markers of a and b: tension k (l - l0) + c l_dot.
+std::unique_ptr<ForceElement> makeSpringDamper(const std::string& name, Body* a, int marker_a,
+                                               Body* b, int marker_b, double stiffness,
+                                               double damping, double free_length);
+
+}  // namespace flexmbd

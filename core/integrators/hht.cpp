@@ -1,0 +1,105 @@
+#include "integrators/hht.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace flexmbd {
+
+void Hht::initialize(Dae& dae, const State&) {
+  const int n = dae.numCoordinates(), m = dae.numConstraints();
+  solver_ = makeKktSolver(options_.linear_solver);
+  solver_->analyze(dae.kkt());
+  F0_ = Ma_ = CL_ = a_ = q_ = v_ = w_ = Eigen::VectorXd::Zero(n);
+  lambda_ = Eigen::VectorXd::Zero(m);
+  rhs_ = Eigen::VectorXd::Zero(n + m);
+}
+
+bool Hht::attempt(Dae& dae, State& s, double h) {
+  const int n = dae.numCoordinates(), m = dae.numConstraints();
+  const double alpha = options_.alpha;
+  const double beta = (1 - alpha) * (1 - alpha) / 4, gamma = 0.5 - alpha;
+  const double t1 = s.t + h;
+  // (Phi_q^T lambda - Q) at the start of the step.
+  dae.evaluate(s.t, s.q, s.v);
+  ++stats_.evaluations;
+  dae.constraintForces(s.lambda, F0_);
+  F0_ -= dae.Q();
+  const KktCoefficients c{1.0, (1 + alpha) * beta * h * h, (1 + alpha) * gamma * h, 1 + alpha};
+  a_ = s.a;
+  lambda_ = s.lambda;
+  // Convergence weights on the position correction dq = beta h^2 da.
+  w_ = (options_.tolerance * (dae.coordinateScale().array() + s.q.array().abs())).inverse();
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    q_ = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
+    v_ = s.v + h * ((1 - gamma) * s.a + gamma * a_);
+    dae.evaluate(t1, q_, v_);
+    ++stats_.evaluations;
+    ++stats_.newton_iterations;
+    // Residual [r1; r2] and Newton matrix at the iterate.
+    dae.massTimes(a_, Ma_);
+    dae.constraintForces(lambda_, CL_);
+    rhs_.head(n) = -(Ma_ + (1 + alpha) * (CL_ - dae.Q()) - alpha * F0_);
+    rhs_.tail(m) = -dae.phi() / (beta * h * h);
+    if (!rhs_.allFinite()) {
+      last_reason_ = "non-finite residual";
+      return false;
+    }
+    dae.assembleKkt(a_, lambda_, c);
+    ++stats_.factorizations;
+    if (!solver_->factorize(dae.kkt())) {
+      last_reason_ = "singular Newton matrix (redundant constraints or a singular configuration)";
+      return false;
+    }
+    solver_->solve(rhs_);
+    a_ += rhs_.head(n);
+    lambda_ += rhs_.tail(m);
+    const double err = (beta * h * h * rhs_.head(n).cwiseProduct(w_)).lpNorm<Eigen::Infinity>();
+    if (err <= 1.0) {
+      s.q = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
+      s.v = s.v + h * ((1 - gamma) * s.a + gamma * a_);
+      s.a = a_;
+      s.lambda = lambda_;
+      s.t = t1;
+      return true;
+    }
+  }
+  last_reason_ = "Newton iteration did not converge in " + std::to_string(options_.max_iterations) +
+                 " iterations";
+  return false;
+}
+
+void Hht::step(Dae& dae, State& s, double h) {
+  // Try the step; on failure split it in halves, recursively, up to max_halvings levels.
+  struct Pending {
+    double h;
+    int level;
+  };
+  Pending stack[64];
+  int top = 0;
+  stack[top++] = {h, 0};
+  while (top > 0) {
+    const Pending p = stack[--top];
+    saved_ = s;
+    if (attempt(dae, s, p.h)) {
+      ++stats_.steps;
+      continue;
+    }
+    s = saved_;
+    ++stats_.rejected;
+    if (p.level >= options_.max_halvings) {
+      std::ostringstream msg;
+      msg << "HHT step from t = " << s.t << " s failed with h = " << p.h << " s: " << last_reason_;
+      throw StepFailure(msg.str());
+    }
+    stack[top++] = {p.h / 2, p.level + 1};
+    stack[top++] = {p.h / 2, p.level + 1};
+  }
+}
+
+IntegratorStats Hht::stats() const {
+  IntegratorStats st = stats_;
+  st.factorizations = solver_ ? solver_->factorizations() : 0;
+  return st;
+}
+
+}  // namespace flexmbd

@@ -1,0 +1,53 @@
+// The one integrator interface. An integrator sees the equations (assembly/dae.h) and a
+// sparse KKT solver (linalg/), never bodies. Adding one: a file pair here, a line in
+// registry.cpp, a test file.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "assembly/dae.h"
+#include "linalg/kkt_solver.h"
+#include "state/state.h"
+
+namespace flexmbd {
+
+struct IntegratorOptions {
+  double alpha = -0.1;          // HHT alpha in [-1/3, 0]
+  int max_iterations = 12;      // Newton iterations per step
+  double tolerance = 1e-8;      // Newton: correction of q, relative to (1 + |q|)
+  std::string linear_solver = "klu";
+  int max_halvings = 6;         // step halvings before a step is declared failed
+};
+
+struct IntegratorStats {
+  long steps = 0;              // accepted steps (sub-steps included)
+  long rejected = 0;           // attempts thrown away (Newton failure)
+  long newton_iterations = 0;
+  long factorizations = 0;
+  long evaluations = 0;        // Dae::evaluate calls
+};
+
+// A step that cannot be taken: the message says why.
+struct StepFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string name() const = 0;
+  // Called once with a consistent state (q, v, a, lambda at t0).
+  virtual void initialize(Dae& dae, const State& s) = 0;
+  // Advances s by h (s). Throws StepFailure.
+  virtual void step(Dae& dae, State& s, double h) = 0;
+  virtual IntegratorStats stats() const = 0;
+};
+
+// Throws std::invalid_argument for an unknown name (message lists the known ones).
+std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const IntegratorOptions& o);
+// Names of the registered integrators.
+const char* integratorNames();
+
+}  // namespace flexmbd

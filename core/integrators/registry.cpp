@@ -1,0 +1,17 @@
+#include <stdexcept>
+
+#include "integrators/abm_pece.h"
+#include "integrators/hht.h"
+
+namespace flexmbd {
+
+const char* integratorNames() { return "abm-pece, hht"; }
+
+std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const IntegratorOptions& o) {
+  if (name == "abm-pece") return std::make_unique<AbmPece>(o);
+  if (name == "hht") return std::make_unique<Hht>(o);
+  throw std::invalid_argument("integrator '" + name + "' is not available (available: " +
+                              std::string(integratorNames()) + ")");
+}
+
+}  // namespace flexmbd

@@ -1,0 +1,49 @@
+// CSV output of sensor samples (interfaces.md section 2): a header line `t,<columns>` and one
+// row per sample, each number in its shortest exact decimal form.
+#pragma once
+
+#include <cstddef>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace flexmbd::io {
+
+// Shortest decimal text that reads back (strtod) to exactly `value`: "0.1", "1e-05", "-0";
+// non-finite values give "nan", "inf" and "-inf".
+std::string formatNumber(double value);
+
+// Appends formatNumber(value) to `out`.
+void appendNumber(std::string& out, double value);
+
+// Writes CSV to a stream it does not own. Every line is flushed as soon as it is written so
+// that the rows computed before a crash or a failed step are kept.
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::ostream& out);
+
+  // Writes "t,<columns>". Column names holding ',', '"' or a line break are quoted (RFC 4180).
+  // Throws std::logic_error when a header or a row was already written, std::runtime_error
+  // when the stream fails.
+  void header(const std::vector<std::string>& columns);
+
+  // Writes "t,v[0],...,v[n-1]". Throws std::invalid_argument when a header was written and n
+  // differs from its column count, std::runtime_error when the stream fails.
+  void row(double t, const double* values, std::size_t n);
+  void row(double t, const std::vector<double>& values) { row(t, values.data(), values.size()); }
+
+  // Rows written so far.
+  std::size_t rows() const { return rows_; }
+
+ private:
+  void writeLine();
+
+  std::ostream& out_;
+  std::string line_;  // reused between rows
+  bool started_ = false;
+  bool has_header_ = false;
+  std::size_t columns_ = 0;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace flexmbd::io

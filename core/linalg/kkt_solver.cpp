@@ -1,0 +1,84 @@
+#include "linalg/kkt_solver.h"
+
+#include <stdexcept>
+
+#include <klu.h>
+#include <Eigen/UmfPackSupport>
+
+namespace flexmbd {
+
+namespace {
+
+class KluSolver final : public KktSolver {
+ public:
+  KluSolver() { klu_defaults(&common_); }
+  ~KluSolver() override {
+    if (numeric_) klu_free_numeric(&numeric_, &common_);
+    if (symbolic_) klu_free_symbolic(&symbolic_, &common_);
+  }
+
+  void analyze(const SparseMatrix& A) override {
+    if (symbolic_) klu_free_symbolic(&symbolic_, &common_);
+    if (numeric_) klu_free_numeric(&numeric_, &common_);
+    symbolic_ = klu_analyze(static_cast<int>(A.rows()), const_cast<int*>(A.outerIndexPtr()),
+                            const_cast<int*>(A.innerIndexPtr()), &common_);
+    if (!symbolic_) throw std::runtime_error("KLU: symbolic analysis failed");
+  }
+
+  bool factorize(const SparseMatrix& A) override {
+    ++factorizations_;
+    int* Ap = const_cast<int*>(A.outerIndexPtr());
+    int* Ai = const_cast<int*>(A.innerIndexPtr());
+    double* Ax = const_cast<double*>(A.valuePtr());
+    // Reuse the pivot sequence while it stays well conditioned.
+    if (numeric_ && klu_refactor(Ap, Ai, Ax, symbolic_, numeric_, &common_) &&
+        klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_) &&
+        common_.rgrowth > 1e-3 * rgrowth_full_) {
+      return true;
+    }
+    if (numeric_) klu_free_numeric(&numeric_, &common_);
+    numeric_ = klu_factor(Ap, Ai, Ax, symbolic_, &common_);
+    if (!numeric_ || common_.status == KLU_SINGULAR) return false;
+    klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_);
+    rgrowth_full_ = common_.rgrowth;
+    return true;
+  }
+
+  void solve(Eigen::Ref<Eigen::VectorXd> b) override {
+    klu_solve(symbolic_, numeric_, static_cast<int>(b.size()), 1, b.data(), &common_);
+  }
+
+ private:
+  klu_common common_;
+  klu_symbolic* symbolic_ = nullptr;
+  klu_numeric* numeric_ = nullptr;
+  double rgrowth_full_ = 1.0;
+};
+
+class UmfpackSolver final : public KktSolver {
+ public:
+  void analyze(const SparseMatrix& A) override { lu_.analyzePattern(A); }
+  bool factorize(const SparseMatrix& A) override {
+    ++factorizations_;
+    lu_.factorize(A);
+    return lu_.info() == Eigen::Success;
+  }
+  void solve(Eigen::Ref<Eigen::VectorXd> b) override {
+    x_ = lu_.solve(b);
+    b = x_;
+  }
+
+ private:
+  Eigen::UmfPackLU<SparseMatrix> lu_;
+  Eigen::VectorXd x_;
+};
+
+}  // namespace
+
+std::unique_ptr<KktSolver> makeKktSolver(const std::string& name) {
+  if (name == "klu") return std::make_unique<KluSolver>();
+  if (name == "umfpack") return std::make_unique<UmfpackSolver>();
+  throw std::invalid_argument("unknown linear solver '" + name + "' (klu, umfpack)");
+}
+
+}  // namespace flexmbd

@@ -1,0 +1,129 @@
+#include "sensors/sensors.h"
+
+#include <algorithm>
+
+#include "model/compile.h"
+
+namespace flexmbd {
+
+namespace {
+
+std::vector<std::string> fullColumns(spec::SensorType t) {
+  using T = spec::SensorType;
+  switch (t) {
+    case T::Position:
+    case T::Velocity: return {"x", "y", "z"};
+    case T::Orientation: return {"w", "x", "y", "z"};
+    case T::Reaction: return {"fx", "fy", "fz", "tx", "ty", "tz"};
+    case T::Energy: return {"kinetic", "potential", "strain", "total"};
+    case T::ConstraintViolation: return {"position", "velocity"};
+    case T::ModalCoordinates: return {};
+  }
+  return {};
+}
+
+}  // namespace
+
+SensorSet::SensorSet(const spec::Model& model, MultibodySystem& system,
+                     std::vector<spec::Issue>& errors) {
+  using T = spec::SensorType;
+  for (const auto& sp : model.sensors) {
+    Item item;
+    item.type = sp.type;
+    if (sp.type == T::Position || sp.type == T::Velocity) {
+      item.marker = addPointMarker(system, model, sp.at, item.body);
+    } else if (sp.type == T::Orientation || sp.type == T::ModalCoordinates) {
+      const int b = system.bodyIndex(sp.body);
+      item.body = b >= 0 ? system.bodies()[b].get() : nullptr;
+      Vec3 r;
+      Eigen::Vector4d p;
+      if (sp.type == T::ModalCoordinates) {
+        errors.push_back({sp.path + ".body", "body '" + sp.body + "' has no modal coordinates"});
+        continue;
+      }
+      if (!item.body || !item.body->framePose(VecX::Zero(item.body->size()), r, p)) {
+        errors.push_back({sp.path + ".body", "body '" + sp.body + "' has no reference frame"});
+        continue;
+      }
+    } else if (sp.type == T::Reaction) {
+      for (size_t j = 0; j < system.constraints().size(); ++j)
+        if (system.constraints()[j]->name() == sp.joint) item.joint = static_cast<int>(j);
+      if (item.joint < 0) {
+        errors.push_back({sp.path + ".joint", "unknown joint '" + sp.joint + "'"});
+        continue;
+      }
+    }
+    const auto cols = fullColumns(sp.type);
+    for (size_t k = 0; k < cols.size(); ++k) {
+      if (!sp.component.empty() && cols[k] != sp.component) continue;
+      item.keep.push_back(static_cast<int>(k));
+      columns_.push_back(sp.name + "." + cols[k]);
+    }
+    if (item.keep.empty())
+      errors.push_back({sp.path + ".component", "unknown component '" + sp.component + "'"});
+    items_.push_back(std::move(item));
+  }
+  cv_ = VecX::Zero(system.numConstraints());
+}
+
+void SensorSet::full(MultibodySystem& sys, const State& s, const Item& it, double* out) {
+  using T = spec::SensorType;
+  auto seg = [&](const VecX& x, const Body& b) { return x.segment(b.offset(), b.size()); };
+  switch (it.type) {
+    case T::Position:
+    case T::Velocity: {
+      const Body& b = *it.body;
+      J_.resize(3, b.size());
+      Jv_.resize(3, b.size());
+      Vec3 x;
+      b.kinematics(Quantity::Position, it.marker, seg(s.q, b), seg(s.v, b), x, J_, Jv_);
+      if (it.type == T::Velocity) x = J_ * seg(s.v, b);
+      std::copy(x.data(), x.data() + 3, out);
+      break;
+    }
+    case T::Orientation: {
+      Vec3 r;
+      Eigen::Vector4d p;
+      it.body->framePose(seg(s.q, *it.body), r, p);
+      std::copy(p.data(), p.data() + 4, out);
+      break;
+    }
+    case T::Reaction: {
+      // Force and torque the joint exerts on its body a, at a's joint point (world axes).
+      const Constraint& c = *sys.constraints()[it.joint];
+      const bool on_a = c.bodyA().size() > 0;
+      const Body& b = on_a ? c.bodyA() : c.bodyB();
+      sys.jointForce(it.joint, on_a, s.lambda, Qa_);
+      Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+      b.wrenchAt(on_a ? c.markerA() : c.markerB(), seg(s.q, b), Qa_, F, T);
+      if (!on_a) F = -F, T = -T;
+      std::copy(F.data(), F.data() + 3, out);
+      std::copy(T.data(), T.data() + 3, out + 3);
+      break;
+    }
+    case T::Energy: {
+      double k, p, e;
+      sys.energies(s.t, s.q, s.v, k, p, e);
+      out[0] = k, out[1] = p, out[2] = e, out[3] = k + p + e;
+      break;
+    }
+    case T::ConstraintViolation:
+      sys.constraintJacobianTimes(s.v, cv_);
+      out[0] = sys.phi().norm();
+      out[1] = (cv_ + sys.phiT()).norm();
+      break;
+    case T::ModalCoordinates:
+      break;
+  }
+}
+
+void SensorSet::sample(MultibodySystem& sys, const State& s, double* out) {
+  sys.evaluate(s.t, s.q, s.v);
+  double values[8];
+  for (const Item& it : items_) {
+    full(sys, s, it, values);
+    for (int k : it.keep) *out++ = values[k];
+  }
+}
+
+}  // namespace flexmbd

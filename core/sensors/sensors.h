@@ -1,0 +1,39 @@
+// Sensors of the model (interfaces.md 1.5) sampled from a state: the CSV columns of a run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "assembly/system.h"
+#include "model/spec.h"
+#include "state/state.h"
+
+namespace flexmbd {
+
+class SensorSet {
+ public:
+  // Adds the markers the sensors need. Problems (with paths) go to `errors`.
+  SensorSet(const spec::Model& model, MultibodySystem& system, std::vector<spec::Issue>& errors);
+
+  // Column names without "t" ("mid.x", "e.total", ...).
+  const std::vector<std::string>& columns() const { return columns_; }
+  // Values at s into out (columns().size()); evaluates the system at s.
+  void sample(MultibodySystem& system, const State& s, double* out);
+
+ private:
+  struct Item {
+    spec::SensorType type;
+    Body* body = nullptr;
+    int marker = -1;
+    int joint = -1;
+    std::vector<int> keep;  // indices of the sensor's full columns that are written
+  };
+  void full(MultibodySystem& system, const State& s, const Item& item, double* values);
+
+  std::vector<Item> items_;
+  std::vector<std::string> columns_;
+  MatX J_, Jv_;
+  VecX cv_, Qa_;
+};
+
+}  // namespace flexmbd

@@ -1,0 +1,142 @@
+#include "simulation.h"
+
+#include <cmath>
+#include <ctime>
+#include <sstream>
+
+#include "analysis/initial_conditions.h"
+#include "model/compile.h"
+
+namespace flexmbd {
+
+namespace {
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+std::string at(double t) {
+  std::ostringstream s;
+  s << "at t = " << t << " s: ";
+  return s.str();
+}
+
+}  // namespace
+
+std::unique_ptr<Simulation> Simulation::create(const spec::Model& model,
+                                               std::vector<spec::Issue>& errors) {
+  const size_t before = errors.size();
+  if (model.solver.analysis != "dynamic")
+    errors.push_back({"solver.analysis", "'" + model.solver.analysis +
+                                             "' analysis is not available yet (dynamic)"});
+  try {
+    makeIntegrator(model.solver.integrator, IntegratorOptions{});
+  } catch (const std::invalid_argument& e) {
+    errors.push_back({"solver.integrator", e.what()});
+  }
+  std::unique_ptr<Simulation> sim(new Simulation());
+  sim->model_ = model;
+  sim->system_ = compileSystem(model, errors);
+  if (!sim->system_) return nullptr;
+  sim->sensors_ = std::make_unique<SensorSet>(model, *sim->system_, errors);
+  if (errors.size() > before) return nullptr;
+  return sim;
+}
+
+std::string Simulation::divergence(double energy) const {
+  if (!state_.q.allFinite() || !state_.v.allFinite() || !state_.a.allFinite())
+    return "the state became non-finite (NaN or Inf)";
+  const double phi = system_->phi().size() ? system_->phi().lpNorm<Eigen::Infinity>() : 0.0;
+  if (phi > model_.solver.max_constraint_violation) {
+    std::ostringstream s;
+    s << "constraint violation " << phi << " exceeds solver.max_constraint_violation = "
+      << model_.solver.max_constraint_violation;
+    return s.str();
+  }
+  if (std::abs(energy) > 1e8 * energy_scale_) {
+    std::ostringstream s;
+    s << "mechanical energy blew up (" << energy << " J against a scale of " << energy_scale_
+      << " J)";
+    return s.str();
+  }
+  return "";
+}
+
+RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& progress,
+                          const std::atomic<bool>* cancel) {
+  RunResult r;
+  const spec::Solver& so = model_.solver;
+  const double cpu0 = threadCpuSeconds();
+  auto finish = [&](RunResult& res) -> RunResult& {
+    res.cpu_s = threadCpuSeconds() - cpu0;
+    res.t = state_.t;
+    return res;
+  };
+  // Fixed step adjusted so that an integer number of steps ends at t_end.
+  const long steps = std::max(1L, static_cast<long>(std::ceil(so.t_end / so.step - 1e-9)));
+  const double h = so.t_end / steps;
+  const double out_step = so.output_step.value_or(so.step);
+  const long every = std::max(1L, std::lround(out_step / h));
+  r.step = h;
+  r.output_step = every * h;
+  if (std::abs(r.output_step - out_step) > 1e-9 * out_step)
+    r.warnings.push_back("output_step rounded to a multiple of the step: " +
+                         std::to_string(r.output_step) + " s");
+
+  IntegratorOptions io;
+  io.alpha = so.alpha;
+  io.max_iterations = so.max_iterations;
+  io.tolerance = so.tolerance;
+  io.linear_solver = so.linear_solver;
+  std::unique_ptr<Integrator> integrator = makeIntegrator(so.integrator, io);
+
+  // Consistent initial conditions and the first row.
+  state_.t = 0.0;
+  std::vector<double> row(columns().size());
+  try {
+    consistentInitialConditions(*system_, state_, so.linear_solver);
+    integrator->initialize(*system_, state_);
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.error = at(0.0) + e.what();
+    return finish(r);
+  }
+  double kin, pot, strain;
+  system_->energies(state_.t, state_.q, state_.v, kin, pot, strain);
+  energy_scale_ = std::max({std::abs(kin) + std::abs(pot) + std::abs(strain), 1.0});
+  sensors_->sample(*system_, state_, row.data());
+  onRow(state_.t, row);
+
+  for (long k = 1; k <= steps; ++k) {
+    if (cancel && cancel->load()) {
+      r.status = "cancelled";
+      break;
+    }
+    try {
+      integrator->step(*system_, state_, h);
+    } catch (const StepFailure& e) {
+      r.status = "failed";
+      r.error = at(state_.t) + e.what();
+      break;
+    }
+    if (k == steps) state_.t = so.t_end;  // no round-off at the end
+    system_->energies(state_.t, state_.q, state_.v, kin, pot, strain);
+    const std::string why = divergence(kin + pot + strain);
+    if (!why.empty()) {
+      r.status = "failed";
+      r.error = at(state_.t) + "diverged: " + why;
+      break;
+    }
+    if (k % every == 0 || k == steps) {
+      sensors_->sample(*system_, state_, row.data());
+      onRow(state_.t, row);
+    }
+    if (progress && k % 1000 == 0) progress(state_.t, k);
+  }
+  r.stats = integrator->stats();
+  return finish(r);
+}
+
+}  // namespace flexmbd

@@ -1,0 +1,61 @@
+// The facade: compile a spec, find consistent initial conditions, integrate to t_end,
+// sample the sensors every output_step. The CLI and the server drive runs through this.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "assembly/system.h"
+#include "integrators/integrator.h"
+#include "model/spec.h"
+#include "sensors/sensors.h"
+#include "state/state.h"
+
+namespace flexmbd {
+
+struct RunResult {
+  std::string status = "ok";  // "ok", "failed", "cancelled"
+  std::string error;          // why it failed, with the time
+  double t = 0.0;             // s, time reached
+  double cpu_s = 0.0;         // CPU time of the run (thread), s
+  double output_step = 0.0;   // s, sampling interval used
+  double step = 0.0;          // s, step used (t_end / steps)
+  IntegratorStats stats;
+  std::vector<std::string> warnings;
+};
+
+class Simulation {
+ public:
+  using RowCallback = std::function<void(double t, const std::vector<double>& values)>;
+  using ProgressCallback = std::function<void(double t, long steps)>;
+
+  // Compiles the model; nullptr with every problem in `errors` when it is invalid.
+  static std::unique_ptr<Simulation> create(const spec::Model& model,
+                                            std::vector<spec::Issue>& errors);
+
+  const std::vector<std::string>& columns() const { return sensors_->columns(); }
+  const spec::Model& model() const { return model_; }
+  MultibodySystem& system() { return *system_; }
+  const State& state() const { return state_; }
+
+  // Runs the analysis. onRow gets the first row at t0 and one per output step; progress is
+  // called about every 1000 steps; cancel is polled every step.
+  RunResult run(const RowCallback& onRow, const ProgressCallback& progress = {},
+                const std::atomic<bool>* cancel = nullptr);
+
+ private:
+  Simulation() = default;
+  // Reason the state looks diverged, or "" (non-finite, constraint drift, energy blow-up).
+  std::string divergence(double energy) const;
+
+  spec::Model model_;
+  std::unique_ptr<MultibodySystem> system_;
+  std::unique_ptr<SensorSet> sensors_;
+  State state_;
+  double energy_scale_ = 1.0;
+};
+
+}  // namespace flexmbd

@@ -1,0 +1,172 @@
+#include "cli.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "io/csv.h"
+#include "io/model_io.h"
+#include "simulation.h"
+
+namespace flexmbd::cli {
+
+namespace {
+
+struct Loaded {
+  std::unique_ptr<Simulation> sim;
+  spec::Model model;
+};
+
+// Reads, overrides, parses and compiles MODEL; prints every problem as "FILE: path: message".
+bool load(const std::string& file, const std::vector<std::pair<std::string, std::string>>& sets,
+          Loaded& out) {
+  std::vector<spec::Issue> issues;
+  std::string text;
+  try {
+    text = io::readFile(file);
+  } catch (const std::exception& e) {
+    issues.push_back({"", e.what()});
+  }
+  if (issues.empty() && !sets.empty()) issues = io::applyOverrides(text, sets);
+  if (issues.empty()) issues = io::parseModel(text, out.model);
+  if (issues.empty()) out.sim = Simulation::create(out.model, issues);
+  for (const auto& i : issues)
+    std::cerr << file << ": " << (i.path.empty() ? "" : i.path + ": ") << i.message << "\n";
+  return issues.empty();
+}
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+std::string summary(const RunResult& r) {
+  std::ostringstream s;
+  const double rtf = r.cpu_s > 0 ? r.t / r.cpu_s : 0.0;
+  s << "{\"status\":" << jsonString(r.status) << ",\"steps\":" << r.stats.steps
+    << ",\"cpu_s\":" << io::formatNumber(r.cpu_s) << ",\"t\":" << io::formatNumber(r.t)
+    << ",\"rtf\":" << io::formatNumber(rtf) << ",\"step\":" << io::formatNumber(r.step)
+    << ",\"rejected\":" << r.stats.rejected
+    << ",\"newton_iterations\":" << r.stats.newton_iterations
+    << ",\"factorizations\":" << r.stats.factorizations;
+  if (!r.error.empty()) s << ",\"error\":" << jsonString(r.error);
+  s << "}";
+  return s.str();
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args) {
+  std::string file, out;
+  bool quiet = false;
+  std::vector<std::pair<std::string, std::string>> sets;
+  auto value = [&](size_t& i) {
+    if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
+    return args[++i];
+  };
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--out") out = value(i);
+    else if (a == "--quiet") quiet = true;
+    else if (a == "--t-end") sets.emplace_back("solver.t_end", value(i));
+    else if (a == "--integrator") sets.emplace_back("solver.integrator", value(i));
+    else if (a == "--step") sets.emplace_back("solver.step", value(i));
+    else if (a == "--rtol") sets.emplace_back("solver.rtol", value(i));
+    else if (a == "--set") {
+      const std::string kv = value(i);
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) throw UsageError("--set needs PATH=VALUE");
+      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (!a.empty() && a[0] == '-') throw UsageError("unknown option " + a);
+    else if (file.empty()) file = a;
+    else throw UsageError("unexpected argument " + a);
+  }
+  if (file.empty()) throw UsageError("missing MODEL.json");
+
+  Loaded m;
+  if (!load(file, sets, m)) return 2;
+
+  // Output: the file named by --out, else standard output.
+  std::ofstream fout;
+  if (!out.empty()) {
+    fout.open(out, std::ios::trunc);
+    if (!fout) {
+      std::cerr << "flexmbd run: cannot write " << out << "\n";
+      return 1;
+    }
+  }
+  std::ostream& os = out.empty() ? std::cout : fout;
+  io::CsvWriter csv(os);
+  csv.header(m.sim->columns());
+  long rows = 0;
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double t_end = m.model.solver.t_end;
+  auto progress = [&](double t, long steps) {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (!tty || wall < 1.0) return;
+    std::fprintf(stderr, "\r  t = %.6g / %.6g s (%3.0f%%), %ld steps, %.1f s", t, t_end,
+                 100 * t / t_end, steps, wall);
+  };
+  const RunResult r = m.sim->run(
+      [&](double t, const std::vector<double>& v) {
+        csv.row(t, v.data(), v.size());
+        ++rows;
+      },
+      progress);
+  if (tty) std::fprintf(stderr, "\r%70s\r", "");
+  for (const auto& w : r.warnings)
+    if (!quiet) std::cerr << "warning: " << w << "\n";
+  if (r.status != "ok") std::cerr << "flexmbd run: simulation failed " << r.error << "\n";
+  if (!quiet) std::cerr << rows << " rows written to " << (out.empty() ? "stdout" : out) << "\n";
+  std::cerr << summary(r) << std::endl;
+  return r.status == "ok" ? 0 : 3;
+}
+
+int check(const std::vector<std::string>& args) {
+  if (args.size() != 1) throw UsageError("check takes one MODEL.json");
+  Loaded m;
+  if (!load(args[0], {}, m)) return 2;
+  MultibodySystem& sys = m.sim->system();
+  std::cout << "model " << m.model.name << ": valid\n";
+  std::cout << "bodies:\n";
+  for (const auto& b : sys.bodies())
+    if (b->size() > 0)
+      std::cout << "  " << b->name() << ": " << b->formulation() << ", " << b->size()
+                << " coordinates\n";
+  std::cout << "joints:\n";
+  for (const auto& c : sys.constraints())
+    std::cout << "  " << c->name() << ": " << c->type() << ", " << c->rows() << " equations\n";
+  std::cout << "coordinates: " << sys.numCoordinates() << ", constraint equations: "
+            << sys.numConstraints() << " (Euler parameter normalization included)\n";
+  std::cout << "sensor columns: " << m.sim->columns().size() << "\n";
+  return 0;
+}
+
+int modes(const std::vector<std::string>& args) {
+  if (args.size() != 2) throw UsageError("modes takes MODEL.json BODY");
+  Loaded m;
+  if (!load(args[0], {}, m)) return 2;
+  const int b = m.sim->system().bodyIndex(args[1]);
+  if (b < 0) {
+    std::cerr << args[0] << ": no body '" << args[1] << "'\n";
+    return 2;
+  }
+  std::cerr << args[0] << ": body '" << args[1] << "' is "
+            << m.sim->system().bodies()[b]->formulation() << ", not modal: it has no modes\n";
+  return 2;
+}
+
+}  // namespace flexmbd::cli

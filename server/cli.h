@@ -1,0 +1,18 @@
+// The CLI subcommands; each returns the process exit status.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flexmbd::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+int run(const std::vector<std::string>& args);
+int check(const std::vector<std::string>& args);
+int modes(const std::vector<std::string>& args);
+
+}  // namespace flexmbd::cli

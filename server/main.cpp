@@ -1,0 +1,52 @@
+// flexmbd: the command line (interfaces.md section 2).
+//   flexmbd run MODEL.json [--out FILE.csv] [--set PATH=VALUE]... [--t-end T]
+//               [--integrator NAME] [--step H] [--rtol R] [--quiet]
+//   flexmbd check MODEL.json
+//   flexmbd modes MODEL.json BODY
+//   flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]
+// Exit status: 0 done, 1 bad usage, 2 invalid model, 3 simulation failed.
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+
+namespace {
+
+void usage() {
+  std::cerr << "usage:\n"
+               "  flexmbd run MODEL.json [--out FILE.csv] [--set PATH=VALUE]... [--t-end T]\n"
+               "              [--integrator NAME] [--step H] [--rtol R] [--quiet]\n"
+               "  flexmbd check MODEL.json\n"
+               "  flexmbd modes MODEL.json BODY\n"
+               "  flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    usage();
+    return argc < 2 ? 1 : 0;
+  }
+  const std::string cmd = argv[1];
+  std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    if (cmd == "run") return flexmbd::cli::run(args);
+    if (cmd == "check") return flexmbd::cli::check(args);
+    if (cmd == "modes") return flexmbd::cli::modes(args);
+    if (cmd == "serve") {
+      std::cerr << "flexmbd serve: the server is not available in this version yet\n";
+      return 1;
+    }
+  } catch (const flexmbd::cli::UsageError& e) {
+    std::cerr << "flexmbd " << cmd << ": " << e.what() << "\n";
+    usage();
+    return 1;
+  }
+  std::cerr << "flexmbd: unknown command '" << cmd << "'\n";
+  usage();
+  return 1;
+}
