@@ -121,7 +121,7 @@ RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& prog
       r.error = at(state_.t) + e.what();
       break;
     }
-    if (k == steps) state_.t = so.t_end;  // no round-off at the end
+    state_.t = k == steps ? so.t_end : k * h;  // no accumulated round-off in t
     system_->energies(state_.t, state_.q, state_.v, kin, pot, strain);
     const std::string why = divergence(kin + pot + strain);
     if (!why.empty()) {

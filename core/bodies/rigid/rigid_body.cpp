@@ -42,7 +42,10 @@ void RigidBody::kinematics(Quantity what, int marker, const CRefVec& q, const CR
   // x = r + A s (point) or A u (axis); A s is quadratic in p, so d(J v)/dp = Jp(p_dot, s).
   x = euler::A(p) * s;
   if (point) x += q.head<3>();
-  J.leftCols<3>() = point ? Mat3::Identity() : Mat3::Zero();
+  if (point)
+    J.leftCols<3>().setIdentity();
+  else
+    J.leftCols<3>().setZero();
   J.rightCols<4>() = euler::Jp(p, s);
   Jv.leftCols<3>().setZero();
   Jv.rightCols<4>() = euler::Jp(pd, s);

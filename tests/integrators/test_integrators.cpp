@@ -1,0 +1,148 @@
+// Properties every registered integrator must have, checked against exact references:
+//  - large-amplitude pendulum period = complete elliptic integral formula;
+//  - a conservative double pendulum keeps its energy and its constraints;
+//  - a free asymmetric body keeps its angular momentum, energy and Euler-parameter norm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "math/euler.h"
+#include "support/fixture.h"
+
+namespace flexmbd {
+namespace {
+
+using test::build;
+
+struct Rows {
+  std::vector<double> t;
+  std::vector<std::vector<double>> v;
+};
+
+Rows runModel(const std::string& json, RunResult* result = nullptr) {
+  auto sim = build(json);
+  Rows rows;
+  const RunResult r = sim->run([&](double t, const std::vector<double>& v) {
+    rows.t.push_back(t);
+    rows.v.push_back(v);
+  });
+  EXPECT_EQ(r.status, "ok") << r.error;
+  if (result) *result = r;
+  return rows;
+}
+
+// Complete elliptic integral of the first kind K(k) by the arithmetic-geometric mean.
+double ellipticK(double k) {
+  double a = 1.0, b = std::sqrt(1 - k * k);
+  for (int i = 0; i < 30; ++i) {
+    const double an = 0.5 * (a + b);
+    b = std::sqrt(a * b);
+    a = an;
+  }
+  return M_PI / (2 * a);
+}
+
+std::string pendulum(const std::string& integrator, double theta0) {
+  // Ball 1 m from a revolute about y, released at rest theta0 from the downward vertical.
+  const double x = std::sin(theta0), z = -std::cos(theta0);
+  return R"({
+    "bodies": [{"name": "ball", "type": "rigid", "mass": 1.0, "inertia": [0.001, 0.001, 0.001],
+                "position": [)" + std::to_string(x) + ", 0, " + std::to_string(z) + R"(]}],
+    "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
+                "a": {"body": "ball", "point": [)" + std::to_string(-x) + ", 0, " +
+         std::to_string(-z) + R"(]}, "b": {"body": "ground"}}],
+    "sensors": [{"name": "p", "type": "position", "at": {"body": "ball"}, "component": "x"}],
+    "solver": {"t_end": 6.0, "integrator": ")" + integrator + R"(", "step": 1e-3, "alpha": -0.05}
+  })";
+}
+
+class EveryIntegrator : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryIntegrator, LargeAmplitudePendulumPeriodMatchesEllipticIntegral) {
+  // Reference: T = 4 sqrt(I_O / (m g L)) K(sin(theta0 / 2)), I_O = I_cm + m L^2 (exact).
+  const double theta0 = 2.5;  // rad, about 143 degrees
+  const Rows rows = runModel(pendulum(GetParam(), theta0));
+  const double T_exact = 4 * std::sqrt(1.001 / 9.81) * ellipticK(std::sin(theta0 / 2));
+  // Times where x crosses zero going negative (linear interpolation between samples).
+  std::vector<double> crossings;
+  for (size_t i = 1; i < rows.t.size(); ++i) {
+    const double x0 = rows.v[i - 1][0], x1 = rows.v[i][0];
+    if (x0 > 0 && x1 <= 0) crossings.push_back(rows.t[i - 1] + (rows.t[i] - rows.t[i - 1]) * x0 / (x0 - x1));
+  }
+  ASSERT_GE(crossings.size(), 2u);
+  const double T = crossings[1] - crossings[0];
+  EXPECT_NEAR(T / T_exact, 1.0, 2e-4) << "T = " << T << ", exact " << T_exact;
+}
+
+TEST_P(EveryIntegrator, DoublePendulumConservesEnergyAndConstraints) {
+  // Reference: exact conservation (no damping, no external work). HHT's numerical damping
+  // (alpha = -0.05) removes energy at a rate ~ -alpha omega^2 h / 2: bounded here by 1 %;
+  // alpha = 0 is not used since the undamped index-3 scheme leaves the multipliers unstable.
+  std::string json = test::readModel("double-pendulum.json");
+  spec::Model m;
+  ASSERT_TRUE(io::applyOverrides(json, {{"solver.integrator", "\"" + GetParam() + "\""},
+                                        {"solver.alpha", "-0.05"},
+                                        {"solver.t_end", "5"},
+                                        {"solver.step", "1e-3"}})
+                  .empty());
+  const Rows rows = runModel(json);
+  // Columns: tip.x,y,z, e.kinetic, e.potential, e.strain, e.total, c.position, c.velocity.
+  double e_max = 0, k_max = 0, c_pos = 0, c_vel = 0;
+  const double e0 = rows.v[0][6];
+  for (const auto& r : rows.v) {
+    e_max = std::max(e_max, std::abs(r[6] - e0));
+    k_max = std::max(k_max, r[3]);
+    c_pos = std::max(c_pos, r[7]);
+    c_vel = std::max(c_vel, r[8]);
+  }
+  EXPECT_GT(k_max, 10.0);  // it did swing (about 19 J of potential energy released)
+  EXPECT_LT(e_max / k_max, GetParam() == "abm-pece" ? 1e-5 : 1e-2);
+  EXPECT_LT(c_pos, 1e-7);
+  EXPECT_LT(c_vel, GetParam() == "abm-pece" ? 1e-7 : 1e-3);
+}
+
+TEST_P(EveryIntegrator, FreeSpinningBodyConservesAngularMomentum) {
+  // Reference: torque-free rigid body: world angular momentum and kinetic energy are exact
+  // invariants; spin mostly about the major axis with a wobble. HHT (alpha = -0.05) damps
+  // them slowly (first order in h); ABM keeps them to its truncation error.
+  const std::string json = R"({
+    "gravity": [0, 0, 0],
+    "bodies": [{"name": "top", "type": "rigid", "mass": 2.0, "inertia": [0.1, 0.2, 0.3],
+                "orientation": [0.9, 0.1, -0.3, 0.3], "angular_velocity": [0.5, -1.0, 8.0]}],
+    "sensors": [{"name": "q", "type": "orientation", "body": "top"},
+                {"name": "e", "type": "energy", "component": "kinetic"}],
+    "solver": {"t_end": 4.0, "integrator": ")" + GetParam() + R"(", "step": 5e-4, "alpha": -0.05}
+  })";
+  auto sim = build(json);
+  std::vector<Vec3> H;
+  std::vector<double> norm, energy;
+  const Mat3 J = Vec3(0.1, 0.2, 0.3).asDiagonal();
+  sim->run([&](double, const std::vector<double>& v) {
+    const State& s = sim->state();
+    const Eigen::Vector4d p = s.q.segment<4>(3), pd = s.v.segment<4>(3);
+    const Vec3 omega_B = 2 * euler::G(p) * pd;
+    H.push_back(euler::A(p) * (J * omega_B));
+    norm.push_back(Eigen::Vector4d(v[0], v[1], v[2], v[3]).norm());
+    energy.push_back(v[4]);
+  });
+  double dH = 0, dn = 0, de = 0;
+  for (size_t i = 0; i < H.size(); ++i) {
+    dH = std::max(dH, (H[i] - H[0]).norm() / H[0].norm());
+    dn = std::max(dn, std::abs(norm[i] - 1));
+    de = std::max(de, std::abs(energy[i] - energy[0]) / energy[0]);
+  }
+  EXPECT_LT(dH, GetParam() == "abm-pece" ? 1e-6 : 1e-2);
+  EXPECT_LT(de, GetParam() == "abm-pece" ? 1e-6 : 1e-2);
+  EXPECT_LT(dn, 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "hht"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace flexmbd
