@@ -55,45 +55,38 @@ InitialConditionsReport consistentInitialConditions(MultibodySystem& sys, State&
   sys.initialState(s.q, s.v);
   s.a = VecX::Zero(sys.numCoordinates());
   s.lambda = VecX::Zero(m);
+  const VecX q0 = s.q, v0 = s.v;
   if (m > 0) {
-    Eigen::CholmodSupernodalLLT<SparseMatrix> llt;
-    const VecX q0 = s.q, v0 = s.v;
-    // Positions: dq = -Phi_q^T (Phi_q Phi_q^T)^-1 Phi, Newton until |Phi| <= tolerance.
-    for (;; ++report.iterations) {
-      sys.evaluate(s.t, s.q, s.v);
-      const SparseMatrix J = constraintJacobian(sys);
-      // Redundancy by a rank-revealing QR (exact rank deficiency can slip through Cholesky).
-      if (report.iterations == 0 && m <= 3000) {
-        const std::string rows = redundantRows(sys, J);
-        if (!rows.empty())
-          throw std::runtime_error("redundant constraints at t = 0: " + rows +
-                                   " (remove them or use joints with fewer equations)");
-      }
-      factorGram(sys, J, llt);
-      if (sys.phi().lpNorm<Eigen::Infinity>() <= tolerance) break;
-      if (report.iterations >= 50 || !s.q.allFinite())
-        throw std::runtime_error("the joints cannot be assembled at t = 0 (|Phi| = " +
-                                 std::to_string(sys.phi().lpNorm<Eigen::Infinity>()) +
-                                 " after 50 Newton iterations): check joint points and axes");
-      s.q -= J.transpose() * VecX(llt.solve(sys.phi()));
-    }
-    // Velocities: dv = -Phi_q^T (Phi_q Phi_q^T)^-1 (Phi_q v + Phi_t).
-    VecX cv(m);
-    sys.constraintJacobianTimes(s.v, cv);
-    cv += sys.phiT();
+    // Redundancy first: a rank-revealing QR names the rows (exact rank deficiency can slip
+    // through a Cholesky factorization); large systems use CHOLMOD on Phi_q Phi_q^T.
+    sys.evaluate(s.t, s.q, s.v);
     const SparseMatrix J = constraintJacobian(sys);
-    s.v -= J.transpose() * VecX(llt.solve(cv));
-    report.position_correction = (s.q - q0).lpNorm<Eigen::Infinity>();
-    report.velocity_correction = (s.v - v0).lpNorm<Eigen::Infinity>();
+    if (m <= 3000) {
+      const std::string rows = redundantRows(sys, J);
+      if (!rows.empty())
+        throw std::runtime_error("redundant constraints at t = 0: " + rows +
+                                 " (remove them or use joints with fewer equations)");
+    } else {
+      Eigen::CholmodSupernodalLLT<SparseMatrix> llt;
+      factorGram(sys, J, llt);
+    }
   }
-  // Accelerations and multipliers from Eq. (9).
+  // Positions onto Phi = 0 and velocities onto Phi_q v = -Phi_t, closest in the kinetic
+  // energy metric (mass-orthogonal projection on the KKT matrix), then Eq. (9).
   AccelerationSolver acc;
   acc.initialize(sys, linear_solver);
   try {
-    acc.solve(sys, s.t, s.q, s.v, s.a, s.lambda);
+    acc.project(sys, s.t, s.q, s.v, tolerance, false, 50);
+    if (m > 0 && sys.phi().lpNorm<Eigen::Infinity>() > 1e3 * tolerance)
+      throw std::runtime_error("the joints cannot be assembled at t = 0 (|Phi| = " +
+                               std::to_string(sys.phi().lpNorm<Eigen::Infinity>()) +
+                               " after 50 Newton iterations): check joint points and axes");
+    acc.solveFactored(sys, s.a, s.lambda);
   } catch (const StepFailure& e) {
     throw std::runtime_error(e.what());
   }
+  report.position_correction = (s.q - q0).lpNorm<Eigen::Infinity>();
+  report.velocity_correction = (s.v - v0).lpNorm<Eigen::Infinity>();
   return report;
 }
 

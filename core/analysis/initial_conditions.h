@@ -1,8 +1,9 @@
-// Consistent initial conditions at t0: positions assembled onto Phi = 0 (minimum-norm Newton
-// corrections), velocities projected onto Phi_q v + Phi_t = 0, then accelerations and
-// multipliers from Eq. (9). The symmetric positive definite matrix Phi_q Phi_q^T of the
-// projections is factored with CHOLMOD; when it is singular the constraints are redundant,
-// and the redundant rows are named.
+// Consistent initial conditions at t0. Redundant constraints are detected first and named
+// (rank-revealing QR of Phi_q^T; for more than 3000 rows, CHOLMOD's Cholesky of the symmetric
+// positive semi-definite Phi_q Phi_q^T). Then positions are assembled onto Phi = 0 and
+// velocities projected onto Phi_q v + Phi_t = 0, each the closest to the model's values in
+// the kinetic-energy metric (Newton on the KKT matrix [M Phi_q^T; Phi_q 0]), and the
+// accelerations and multipliers follow from Eq. (9).
 #pragma once
 
 #include <stdexcept>

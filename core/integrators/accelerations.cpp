@@ -1,5 +1,6 @@
 #include "integrators/accelerations.h"
 
+#include <limits>
 #include <sstream>
 
 #include "integrators/integrator.h"
@@ -52,15 +53,17 @@ void AccelerationSolver::solve(Dae& dae, double t, const Eigen::VectorXd& q,
 void AccelerationSolver::project(Dae& dae, double t, Eigen::VectorXd& q, Eigen::VectorXd& v,
                                  double tol, bool reuse_factorization, int iterations) {
   const int n = dae.numCoordinates(), m = dae.numConstraints();
-  // Positions: [M Phi_q^T; Phi_q 0] [dq; mu] = [0; -Phi] (quasi-Newton on one factorization).
+  // Positions: [M Phi_q^T; Phi_q 0] [dq; mu] = [0; -Phi]: quasi-Newton on one factorization,
+  // refactored whenever the residual does not drop tenfold.
   bool factored = reuse_factorization;
+  double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < iterations; ++it) {
     evaluate(dae, t, q, v);
-    if (m == 0 || dae.phi().lpNorm<Eigen::Infinity>() <= tol) break;
-    if (!factored) {
-      factor(dae, t);
-      factored = true;
-    }
+    const double res = m == 0 ? 0.0 : dae.phi().lpNorm<Eigen::Infinity>();
+    if (res <= tol) break;
+    if (!factored || res > 0.1 * last) factor(dae, t);
+    factored = true;
+    last = res;
     rhs_.head(n).setZero();
     rhs_.tail(m) = -dae.phi();
     solver_->solve(rhs_);

@@ -54,8 +54,10 @@ namespace {
 std::vector<std::string> split(const std::string& text, char separator) {
   std::vector<std::string> parts(1);
   for (char c : text) {
-    if (c == separator) parts.emplace_back();
-    else parts.back() += c;
+    if (c == separator)
+      parts.emplace_back();
+    else
+      parts.back() += c;
   }
   return parts;
 }
@@ -71,7 +73,8 @@ Json* child(Json& node, const std::string& segment) {
   for (auto& item : node) {
     if (item.is_object() && item.contains("name") && item["name"] == segment) return &item;
   }
-  const bool digits = !segment.empty() && segment.find_first_not_of("0123456789") == std::string::npos;
+  const bool digits =
+      !segment.empty() && segment.find_first_not_of("0123456789") == std::string::npos;
   if (!digits || segment.size() > 9) return nullptr;
   const std::size_t index = std::stoul(segment);
   return index < node.size() ? &node[index] : nullptr;
@@ -95,7 +98,8 @@ void applyOverride(Json& doc, const std::string& path, const std::string& value,
     const std::string& segment = segments[i];
     const bool last = i + 1 == segments.size();
     Json* next = segment.empty() ? nullptr : child(*node, segment);
-    if (!next && !segment.empty() && node->is_object() && (last || (i == 0 && segment == "solver"))) {
+    if (!next && !segment.empty() && node->is_object() &&
+        (last || (i == 0 && segment == "solver"))) {
       next = &((*node)[segment] = last ? Json() : Json::object());
     }
     if (!next) {
@@ -132,8 +136,8 @@ std::vector<spec::Issue> parseModel(const std::string& text, spec::Model& out) {
   return issues;
 }
 
-std::vector<spec::Issue> applyOverrides(std::string& text,
-                                        const std::vector<std::pair<std::string, std::string>>& sets) {
+std::vector<spec::Issue> applyOverrides(
+    std::string& text, const std::vector<std::pair<std::string, std::string>>& sets) {
   using namespace detail;
   Issues issues;
   try {

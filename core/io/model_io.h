@@ -22,8 +22,8 @@ std::vector<spec::Issue> parseModel(const std::string& text, spec::Model& out);
 // `name` (or by index "0", "1", ...). VALUE is read as JSON when it parses, else as a string.
 // Returns every problem (a path that names nothing, a model that is not valid JSON); on
 // success `text` is replaced by the new JSON text, otherwise it is left untouched.
-std::vector<spec::Issue> applyOverrides(std::string& text,
-                                        const std::vector<std::pair<std::string, std::string>>& sets);
+std::vector<spec::Issue> applyOverrides(
+    std::string& text, const std::vector<std::pair<std::string, std::string>>& sets);
 
 // Reads a whole file. Throws std::runtime_error naming the file and the reason when it cannot
 // be read.

@@ -1,9 +1,8 @@
 // The body definitions of the model format (interfaces.md 1.1): rigid, beam, plate, and the
 // shapes, sections, materials and formulations they are made of.
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Dense>
 
 #include "io/model_io_tables.h"
 
@@ -19,7 +18,9 @@ constexpr double kInertiaSlack = 1e-9;
 constexpr double kUnitSlack = 1e-6;
 
 double norm(const spec::Vec3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
-spec::Vec3 minus(const spec::Vec3& a, const spec::Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+spec::Vec3 minus(const spec::Vec3& a, const spec::Vec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 spec::Vec3 cross(const spec::Vec3& a, const spec::Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -48,7 +49,8 @@ std::optional<std::array<double, 9>> readInertia(const Json& v, const std::strin
   }
   J = 0.5 * (J + J.transpose());
   // Principal moments: positive, and each at most the sum of the other two.
-  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J, Eigen::EigenvaluesOnly).eigenvalues();
+  const Eigen::Vector3d m =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J, Eigen::EigenvaluesOnly).eigenvalues();
   if (m.minCoeff() <= 0.0) {
     issues.push_back({path, values->size() == 3 ? "principal moments must be > 0"
                                                 : "must be positive definite"});
@@ -81,9 +83,13 @@ std::optional<spec::Quat> readQuaternion(const Json& v, const std::string& path,
 }
 
 Field<Body> inertiaField() {
-  FieldInfo fi{"inertia", "array of 3 or 9 numbers", false,
+  FieldInfo fi{"inertia",
+               "array of 3 or 9 numbers",
+               false,
                "about the CM in body axes: principal moments, or a row-major symmetric positive "
-               "definite tensor; moments satisfy the triangle inequality", "", ""};
+               "definite tensor; moments satisfy the triangle inequality",
+               "",
+               ""};
   return {fi, [](ObjectReader& r, Body& b) {
             if (const Json* v = r.take("inertia", kOptional)) {
               if (auto I = readInertia(*v, r.pathOf("inertia"), r.issues())) b.inertia = *I;
@@ -92,11 +98,13 @@ Field<Body> inertiaField() {
 }
 
 Field<Body> orientationField() {
-  FieldInfo fi{"orientation", "array of 4 numbers", false, "unit quaternion [w, x, y, z]",
+  FieldInfo fi{"orientation",  "array of 4 numbers",
+               false,          "unit quaternion [w, x, y, z]",
                "[1, 0, 0, 0]", ""};
   return {fi, [](ObjectReader& r, Body& b) {
             if (const Json* v = r.take("orientation", kOptional)) {
-              if (auto q = readQuaternion(*v, r.pathOf("orientation"), r.issues())) b.orientation = *q;
+              if (auto q = readQuaternion(*v, r.pathOf("orientation"), r.issues()))
+                b.orientation = *q;
             }
           }};
 }
@@ -119,7 +127,8 @@ Field<Body> kindObject(const std::string& key, M Body::*member, const Kinds<M>& 
                        const std::string& definition, Need need) {
   FieldInfo fi{key, "object", need == kRequired, "", "", definition};
   return {fi, [=](ObjectReader& r, Body& b) {
-            if (const Json* v = r.take(key, need)) readKind(*v, r.pathOf(key), kinds(), b.*member, r.issues());
+            if (const Json* v = r.take(key, need))
+              readKind(*v, r.pathOf(key), kinds(), b.*member, r.issues());
           }};
 }
 
@@ -162,10 +171,23 @@ void checkPlate(ObjectReader& r, Body& b) {
 
 // Box edges: three lengths > 0.
 Field<spec::Shape> boxSize() {
-  FieldInfo fi{"size", "array of 3 numbers", true, "each > 0; full edge lengths along body x, y, z", "", ""};
+  FieldInfo fi{
+      "size", "array of 3 numbers", true, "each > 0; full edge lengths along body x, y, z", "", ""};
   return {fi, [](ObjectReader& r, spec::Shape& s) {
-            if (auto v = r.numbers("size", {3}, positive(), kRequired)) s.size = {(*v)[0], (*v)[1], (*v)[2]};
+            if (auto v = r.numbers("size", {3}, positive(), kRequired))
+              s.size = {(*v)[0], (*v)[1], (*v)[2]};
           }};
+}
+
+Kind<Body> bodyKind(const std::string& name, spec::BodyType type, Table<Body> fields,
+                    std::function<void(ObjectReader&, Body&)> check) {
+  return {name, [type](Body& b) { b.type = type; }, std::move(fields), std::move(check)};
+}
+
+// A kind stored as its name in a string member (shape types, section shapes).
+template <class T>
+Kind<T> named(const std::string& name, std::string T::*member, Table<T> fields) {
+  return {name, [name, member](T& out) { out.*member = name; }, std::move(fields), nullptr};
 }
 
 Table<Body> rigidFields() {
@@ -188,7 +210,8 @@ Table<Body> beamFields() {
       vec3("up", &Body::up, kOptional, true),
       kindObject("section", &Body::section, sectionKinds, "section", kRequired),
       object("material", &Body::material, materialTable, "material", kRequired),
-      object("formulation", &Body::formulation, beamFormulationTable, "beam formulation", kRequired),
+      object("formulation", &Body::formulation, beamFormulationTable, "beam formulation",
+             kRequired),
       vec3("velocity", &Body::velocity),
       vec3("angular_velocity", &Body::angular_velocity),
   };
@@ -201,7 +224,8 @@ Table<Body> plateFields() {
       vec3("v", &Body::v, kRequired, true),
       number("thickness", &Body::thickness, positive(), kRequired),
       object("material", &Body::material, materialTable, "material", kRequired),
-      object("formulation", &Body::formulation, plateFormulationTable, "plate formulation", kRequired),
+      object("formulation", &Body::formulation, plateFormulationTable, "plate formulation",
+             kRequired),
       vec3("velocity", &Body::velocity),
       vec3("angular_velocity", &Body::angular_velocity),
   };
@@ -210,50 +234,55 @@ Table<Body> plateFields() {
 }  // namespace
 
 const Kinds<Body>& bodyKinds() {
-  static const Kinds<Body> kinds{
-      "body", "type", {bodyName()},
-      {
-          {"rigid", [](Body& b) { b.type = spec::BodyType::Rigid; }, rigidFields(), checkRigid},
-          {"beam", [](Body& b) { b.type = spec::BodyType::Beam; }, beamFields(), checkBeam},
-          {"plate", [](Body& b) { b.type = spec::BodyType::Plate; }, plateFields(), checkPlate},
-      },
-      "", ""};
+  using spec::BodyType;
+  static const Kinds<Body> kinds{"body",
+                                 {bodyName()},
+                                 {
+                                     bodyKind("rigid", BodyType::Rigid, rigidFields(), checkRigid),
+                                     bodyKind("beam", BodyType::Beam, beamFields(), checkBeam),
+                                     bodyKind("plate", BodyType::Plate, plateFields(), checkPlate),
+                                 }};
   return kinds;
 }
 
 const Kinds<spec::Shape>& shapeKinds() {
   using spec::Shape;
-  static const Kinds<Shape> kinds{
-      "shape", "type", {},
-      {
-          {"sphere", [](Shape& s) { s.type = "sphere"; },
-           {number("radius", &Shape::radius, positive(), kRequired)}, nullptr},
-          {"box", [](Shape& s) { s.type = "box"; }, {boxSize()}, nullptr},
-          {"cylinder", [](Shape& s) { s.type = "cylinder"; },
-           {number("radius", &Shape::radius, positive(), kRequired),
-            number("length", &Shape::length, positive(), kRequired)}, nullptr},
-      },
-      "", ""};
+  static const Kinds<Shape> kinds = [] {
+    const auto radius = number("radius", &Shape::radius, positive(), kRequired);
+    return Kinds<Shape>{
+        "shape",
+        {},
+        {
+            named("sphere", &Shape::type, {radius}),
+            named("box", &Shape::type, {boxSize()}),
+            named("cylinder", &Shape::type,
+                  {radius, number("length", &Shape::length, positive(), kRequired)}),
+        }};
+  }();
   return kinds;
 }
 
+// Chosen by "shape"; a section with "area" and no "shape" is explicit.
 const Kinds<spec::Section>& sectionKinds() {
   using spec::Section;
   static const Kinds<Section> kinds{
-      "section", "shape", {},
+      "section",
+      {},
       {
-          {"rectangle", [](Section& s) { s.shape = "rectangle"; },
-           {number("width", &Section::width, positive(), kRequired),
-            number("height", &Section::height, positive(), kRequired)}, nullptr},
-          {"circle", [](Section& s) { s.shape = "circle"; },
-           {number("diameter", &Section::diameter, positive(), kRequired)}, nullptr},
-          {"explicit", [](Section& s) { s.shape = "explicit"; },
-           {number("area", &Section::area, positive(), kRequired),
-            number("Iy", &Section::Iy, positive(), kRequired),
-            number("Iz", &Section::Iz, positive(), kRequired),
-            number("J", &Section::J, positive(), kRequired)}, nullptr},
+          named("rectangle", &Section::shape,
+                {number("width", &Section::width, positive(), kRequired),
+                 number("height", &Section::height, positive(), kRequired)}),
+          named("circle", &Section::shape,
+                {number("diameter", &Section::diameter, positive(), kRequired)}),
+          named("explicit", &Section::shape,
+                {number("area", &Section::area, positive(), kRequired),
+                 number("Iy", &Section::Iy, positive(), kRequired),
+                 number("Iz", &Section::Iz, positive(), kRequired),
+                 number("J", &Section::J, positive(), kRequired)}),
       },
-      "explicit", "area"};
+      "shape",
+      "explicit",
+      "area"};
   return kinds;
 }
 

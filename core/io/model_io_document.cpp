@@ -46,8 +46,10 @@ MarkedText markOverflows(const std::string& text) {
     // Strings are copied as they are, escapes included.
     if (in_string || c == '"') {
       out.text += c;
-      if (in_string && c == '\\' && i + 1 < text.size()) out.text += text[++i];
-      else if (c == '"') in_string = !in_string;
+      if (in_string && c == '\\' && i + 1 < text.size())
+        out.text += text[++i];
+      else if (c == '"')
+        in_string = !in_string;
       ++i;
       continue;
     }
@@ -118,8 +120,10 @@ class DuplicateKeys {
   std::vector<PathStep> currentPath() const {
     std::vector<PathStep> steps;
     for (const auto& frame : stack_) {
-      if (frame.object) steps.emplace_back(frame.key);
-      else steps.emplace_back(frame.count - 1);
+      if (frame.object)
+        steps.emplace_back(frame.key);
+      else
+        steps.emplace_back(frame.count - 1);
     }
     return steps;
   }
@@ -132,11 +136,11 @@ class DuplicateKeys {
 std::string syntaxMessage(const std::string& text, std::size_t position, const std::string& what) {
   position = std::min(position, text.size());
   const auto begin = text.begin();
-  const std::size_t line = 1 + static_cast<std::size_t>(std::count(begin, begin + static_cast<std::ptrdiff_t>(position), '\n'));
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(
+                                   begin, begin + static_cast<std::ptrdiff_t>(position), '\n'));
   const std::size_t line_start = position == 0 ? 0 : text.rfind('\n', position - 1);
-  const std::size_t column = line_start == std::string::npos || position == 0
-                                 ? position + 1
-                                 : position - line_start;
+  const std::size_t column =
+      line_start == std::string::npos || position == 0 ? position + 1 : position - line_start;
   // The parser's own text starts "[json.exception...] parse error at line 1, column 2: ".
   std::string reason = what;
   const std::size_t head = what.find("parse error");
@@ -182,8 +186,8 @@ std::string renderPath(const Json& doc, const std::vector<PathStep>& steps) {
       continue;
     }
     const std::size_t index = std::get<std::size_t>(steps[i]);
-    const bool listed = i == 1 && named_lists.count(path) && node && node->is_array() &&
-                        index < node->size();
+    const bool listed =
+        i == 1 && named_lists.count(path) && node && node->is_array() && index < node->size();
     path = listed ? itemPaths(*node, path)[index] : indexPath(path, index);
     node = node && node->is_array() && index < node->size() ? &(*node)[index] : nullptr;
   }

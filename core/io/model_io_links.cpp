@@ -21,13 +21,15 @@ Field<T> point(const std::string& key, PointRef T::*member) {
   return {fi, [=](ObjectReader& r, T& out) {
             PointRef& p = out.*member;
             p.path = r.pathOf(key);
-            if (const Json* v = r.take(key, kRequired)) readObject(*v, p.path, pointTable(), p, r.issues());
+            if (const Json* v = r.take(key, kRequired))
+              readObject(*v, p.path, pointTable(), p, r.issues());
           }};
 }
 
 // Plate coordinates: two fractions in [0, 1].
 Field<PointRef> uvField() {
-  FieldInfo fi{"uv", "array of 2 numbers", false, "each in [0, 1]; fractions along u and v", "", ""};
+  FieldInfo fi{"uv", "array of 2 numbers", false, "each in [0, 1]; fractions along u and v", "",
+               ""};
   return {fi, [](ObjectReader& r, PointRef& p) {
             if (auto v = r.numbers("uv", {2}, fraction(), kOptional)) p.uv = {{(*v)[0], (*v)[1]}};
           }};
@@ -40,21 +42,20 @@ void checkJoint(ObjectReader& r, Joint& j) {
   }
 }
 
-template <class T>
-Kind<T> kind(const std::string& name, std::function<void(T&)> tag, Table<T> fields,
-             std::function<void(ObjectReader&, T&)> check = nullptr) {
-  return {name, std::move(tag), std::move(fields), std::move(check)};
-}
-
-// Joint kinds share a and b.
+// One kind of joint, force or sensor: its type tag and its keys.
 Kind<Joint> jointKind(const std::string& name, spec::JointType type, Table<Joint> extra) {
+  // Every joint has a and b.
   Table<Joint> fields{point("a", &Joint::a), point("b", &Joint::b)};
   fields.insert(fields.end(), extra.begin(), extra.end());
-  return kind<Joint>(name, [type](Joint& j) { j.type = type; }, fields, checkJoint);
+  return {name, [type](Joint& j) { j.type = type; }, fields, checkJoint};
+}
+
+Kind<Force> forceKind(const std::string& name, spec::ForceType type, Table<Force> fields) {
+  return {name, [type](Force& f) { f.type = type; }, std::move(fields), nullptr};
 }
 
 Kind<Sensor> sensorKind(const std::string& name, spec::SensorType type, Table<Sensor> fields) {
-  return kind<Sensor>(name, [type](Sensor& s) { s.type = type; }, std::move(fields));
+  return {name, [type](Sensor& s) { s.type = type; }, std::move(fields), nullptr};
 }
 
 Field<Sensor> component(const std::vector<std::string>& choices,
@@ -78,41 +79,43 @@ const Kinds<Joint>& jointKinds() {
   using spec::JointType;
   static const Kinds<Joint> kinds = [] {
     const auto axis = vec3("axis", &Joint::axis, kOptional, true);
+    const auto dof = choice("dof", &Joint::dof, {"x", "y", "z", "rx", "ry", "rz"}, kRequired);
     return Kinds<Joint>{
-        "joint", "type", {name<Joint>()},
+        "joint",
+        {name<Joint>()},
         {
             jointKind("spherical", JointType::Spherical, {}),
             jointKind("revolute", JointType::Revolute, {axis}),
             jointKind("prismatic", JointType::Prismatic, {axis}),
             jointKind("cylindrical", JointType::Cylindrical, {axis}),
             jointKind("fixed", JointType::Fixed, {}),
-            jointKind("motion", JointType::Motion,
-                      {choice("dof", &Joint::dof, {"x", "y", "z", "rx", "ry", "rz"}, kRequired),
-                       expression("value", &Joint::value)}),
-        },
-        "", ""};
+            jointKind("motion", JointType::Motion, {dof, expression("value", &Joint::value)}),
+        }};
   }();
   return kinds;
 }
 
 const Kinds<Force>& forceKinds() {
   using spec::ForceType;
-  static const Kinds<Force> kinds{
-      "force", "type", {name<Force>()},
-      {
-          kind<Force>("point_force", [](Force& f) { f.type = ForceType::PointForce; },
-                      {point("at", &Force::at), vec3("direction", &Force::direction, kRequired, true),
-                       expression("value", &Force::value)}),
-          kind<Force>("torque", [](Force& f) { f.type = ForceType::Torque; },
-                      {point("at", &Force::at), vec3("axis", &Force::axis, kRequired, true),
-                       expression("value", &Force::value)}),
-          kind<Force>("spring_damper", [](Force& f) { f.type = ForceType::SpringDamper; },
+  static const Kinds<Force> kinds = [] {
+    const auto value = expression("value", &Force::value);
+    return Kinds<Force>{
+        "force",
+        {name<Force>()},
+        {
+            forceKind("point_force", ForceType::PointForce,
+                      {point("at", &Force::at),
+                       vec3("direction", &Force::direction, kRequired, true), value}),
+            forceKind(
+                "torque", ForceType::Torque,
+                {point("at", &Force::at), vec3("axis", &Force::axis, kRequired, true), value}),
+            forceKind("spring_damper", ForceType::SpringDamper,
                       {point("a", &Force::a), point("b", &Force::b),
                        number("stiffness", &Force::stiffness, nonNegative()),
                        number("damping", &Force::damping, nonNegative()),
                        number("free_length", &Force::free_length, nonNegative())}),
-      },
-      "", ""};
+        }};
+  }();
   return kinds;
 }
 
@@ -122,24 +125,23 @@ const Kinds<Sensor>& sensorKinds() {
     const auto at = point("at", &Sensor::at);
     const auto body = text("body", &Sensor::body, kRequired, false);
     const auto xyz = component({"x", "y", "z"});
-    return Kinds<Sensor>{
-        "sensor", "type", {name<Sensor>()},
-        {
-            sensorKind("position", SensorType::Position, {at, xyz}),
-            sensorKind("velocity", SensorType::Velocity, {at, xyz}),
-            sensorKind("orientation", SensorType::Orientation,
-                       {body, component({"w", "x", "y", "z"})}),
-            sensorKind("modal_coordinates", SensorType::ModalCoordinates, {body}),
-            sensorKind("reaction", SensorType::Reaction,
-                       {text("joint", &Sensor::joint, kRequired, false),
-                        component({"fx", "fy", "fz", "tx", "ty", "tz"},
-                                  {{"x", "fx"}, {"y", "fy"}, {"z", "fz"}})}),
-            sensorKind("energy", SensorType::Energy,
-                       {component({"kinetic", "potential", "strain", "total"})}),
-            sensorKind("constraint_violation", SensorType::ConstraintViolation,
-                       {component({"position", "velocity"})}),
-        },
-        "", ""};
+    const auto wrench =
+        component({"fx", "fy", "fz", "tx", "ty", "tz"}, {{"x", "fx"}, {"y", "fy"}, {"z", "fz"}});
+    return Kinds<Sensor>{"sensor",
+                         {name<Sensor>()},
+                         {
+                             sensorKind("position", SensorType::Position, {at, xyz}),
+                             sensorKind("velocity", SensorType::Velocity, {at, xyz}),
+                             sensorKind("orientation", SensorType::Orientation,
+                                        {body, component({"w", "x", "y", "z"})}),
+                             sensorKind("modal_coordinates", SensorType::ModalCoordinates, {body}),
+                             sensorKind("reaction", SensorType::Reaction,
+                                        {text("joint", &Sensor::joint, kRequired, false), wrench}),
+                             sensorKind("energy", SensorType::Energy,
+                                        {component({"kinetic", "potential", "strain", "total"})}),
+                             sensorKind("constraint_violation", SensorType::ConstraintViolation,
+                                        {component({"position", "velocity"})}),
+                         }};
   }();
   return kinds;
 }
@@ -147,6 +149,12 @@ const Kinds<Sensor>& sensorKinds() {
 // References.
 
 namespace {
+
+// True for a body with a frame of reference: rigid, or a rigid or modal beam or plate.
+bool hasFrame(const spec::Body& b) {
+  return b.type == spec::BodyType::Rigid || b.formulation.type == "rigid" ||
+         b.formulation.type == "modal";
+}
 
 // What references are checked against: declared bodies and joints.
 class Registry {
@@ -165,17 +173,23 @@ class Registry {
     if (p.body.empty()) return;  // missing, reported where it was read
     const spec::Body* body = find(p.body, joinPath(p.path, "body"));
     if (p.body != "ground" && !body) return;
-    const std::string what = body ? describe(*body) : "the ground";
     const bool beam = body && body->type == spec::BodyType::Beam;
     const bool plate = body && body->type == spec::BodyType::Plate;
-    if (p.s && !beam) error(joinPath(p.path, "s"), "only for points on beams ('" + p.body + "' is " + what + ")");
-    if (p.uv && !plate) error(joinPath(p.path, "uv"), "only for points on plates ('" + p.body + "' is " + what + ")");
+    const std::string is = " ('" + p.body + "' is " + (body ? describe(*body) : "the ground") + ")";
+    // Keys meant for other kinds of bodies.
+    if (p.s && !beam) error(joinPath(p.path, "s"), "only for points on beams" + is);
+    if (p.uv && !plate) error(joinPath(p.path, "uv"), "only for points on plates" + is);
     if (p.point && (beam || plate)) {
-      error(joinPath(p.path, "point"), "only for rigid bodies and the ground ('" + p.body + "' is " + what + "); use " + (beam ? "s" : "uv"));
+      error(joinPath(p.path, "point"), "only for rigid bodies and the ground" + is);
     }
-    const bool whole = body_only && body && (body->formulation.type == "rigid" || body->formulation.type == "modal");
-    if (beam && !p.s && !whole) error(p.path, "needs s (the fraction of the length of beam '" + p.body + "')");
-    if (plate && !p.uv && !whole) error(p.path, "needs uv (the fractions along u and v of plate '" + p.body + "')");
+    // Where on a beam or plate; a torque may act on a rigid or modal one as a whole.
+    const bool whole = body_only && body && hasFrame(*body);
+    if (beam && !whole && !p.s && !hasIssueAt(issues_, joinPath(p.path, "s"))) {
+      error(p.path, "needs s (a fraction of the length of beam '" + p.body + "')");
+    }
+    if (plate && !whole && !p.uv && !hasIssueAt(issues_, joinPath(p.path, "uv"))) {
+      error(p.path, "needs uv (fractions along u and v of plate '" + p.body + "')");
+    }
   }
 
   // The body named at `path` by a sensor: declared, not the ground.
@@ -189,7 +203,8 @@ class Registry {
   }
 
   void checkJointName(const std::string& name, const std::string& path) const {
-    if (!name.empty() && !declared_joints_.count(name)) error(path, "names no joint: '" + name + "'");
+    if (!name.empty() && !declared_joints_.count(name))
+      error(path, "names no joint: '" + name + "'");
   }
 
   void error(const std::string& path, const std::string& message) const {
@@ -228,10 +243,6 @@ class Registry {
   std::set<std::string> declared_bodies_, declared_joints_;
 };
 
-bool hasFrame(const spec::Body& b) {
-  return b.type == spec::BodyType::Rigid || b.formulation.type == "rigid" || b.formulation.type == "modal";
-}
-
 void checkSensor(const Registry& registry, const Sensor& s) {
   using spec::SensorType;
   const std::string body_path = joinPath(s.path, "body");
@@ -242,11 +253,13 @@ void checkSensor(const Registry& registry, const Sensor& s) {
       break;
     case SensorType::Orientation:
       if (const spec::Body* b = registry.sensorBody(s.body, body_path); b && !hasFrame(*b)) {
-        registry.error(body_path, "needs a rigid body or a rigid or modal beam or plate ('" + s.body + "' is " + b->formulation.type + ")");
+        registry.error(body_path, "needs a rigid body or a rigid or modal beam or plate ('" +
+                                      s.body + "' is " + b->formulation.type + ")");
       }
       break;
     case SensorType::ModalCoordinates:
-      if (const spec::Body* b = registry.sensorBody(s.body, body_path); b && (b->type == spec::BodyType::Rigid || b->formulation.type != "modal")) {
+      if (const spec::Body* b = registry.sensorBody(s.body, body_path);
+          b && (b->type == spec::BodyType::Rigid || b->formulation.type != "modal")) {
         registry.error(body_path, "needs a beam or plate with a modal formulation");
       }
       break;

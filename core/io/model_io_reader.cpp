@@ -21,8 +21,8 @@ std::string Limits::describe() const {
   if (!text.empty()) return text;
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (has_lo && has_hi) {
-    return std::string("in ") + (lo_open ? "(" : "[") + formatNumber(lo) + ", " +
-           formatNumber(hi) + (hi_open ? ")" : "]");
+    return std::string("in ") + (lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) +
+           (hi_open ? ")" : "]");
   }
   if (has_lo) return (lo_open ? "> " : ">= ") + formatNumber(lo);
   if (has_hi) return (hi_open ? "< " : "<= ") + formatNumber(hi);
@@ -50,8 +50,16 @@ std::string indexPath(const std::string& base, std::size_t index) {
 const std::string kOverflowMark("\0overflow:", 10);
 
 bool isOverflow(const Json& v) {
-  return v.is_string() && v.get_ref<const std::string&>().compare(0, kOverflowMark.size(),
-                                                                   kOverflowMark) == 0;
+  return v.is_string() &&
+         v.get_ref<const std::string&>().compare(0, kOverflowMark.size(), kOverflowMark) == 0;
+}
+
+bool hasIssueAt(const Issues& issues, const std::string& path) {
+  return std::any_of(issues.begin(), issues.end(), [&path](const spec::Issue& issue) {
+    const std::string& p = issue.path;
+    return p.compare(0, path.size(), path) == 0 &&
+           (p.size() == path.size() || p[path.size()] == '.' || p[path.size()] == '[');
+  });
 }
 
 namespace {
@@ -215,17 +223,10 @@ void ObjectReader::error(const std::string& key, const std::string& message) con
   addIssue(*issues_, pathOf(key), message);
 }
 
-bool ObjectReader::has(const std::string& key) const {
-  return object_ && object_->contains(key);
-}
+bool ObjectReader::has(const std::string& key) const { return object_ && object_->contains(key); }
 
 bool ObjectReader::failed(const std::string& key) const {
-  const std::string at = pathOf(key);
-  return std::any_of(issues_->begin(), issues_->end(), [&at](const spec::Issue& issue) {
-    const std::string& p = issue.path;
-    return p.compare(0, at.size(), at) == 0 &&
-           (p.size() == at.size() || p[at.size()] == '.' || p[at.size()] == '[');
-  });
+  return hasIssueAt(*issues_, pathOf(key));
 }
 
 const Json* ObjectReader::take(const std::string& key, Need need) {
@@ -239,7 +240,8 @@ const Json* ObjectReader::take(const std::string& key, Need need) {
   return &*it;
 }
 
-std::optional<double> ObjectReader::number(const std::string& key, const Limits& limits, Need need) {
+std::optional<double> ObjectReader::number(const std::string& key, const Limits& limits,
+                                           Need need) {
   const Json* v = take(key, need);
   return v ? readNumber(*v, pathOf(key), limits, *issues_) : std::nullopt;
 }
@@ -259,7 +261,8 @@ std::optional<bool> ObjectReader::boolean(const std::string& key, Need need) {
   return v->get<bool>();
 }
 
-std::optional<std::string> ObjectReader::string(const std::string& key, Need need, bool allow_empty) {
+std::optional<std::string> ObjectReader::string(const std::string& key, Need need,
+                                                bool allow_empty) {
   const Json* v = take(key, need);
   if (!v) return std::nullopt;
   if (!v->is_string() || isOverflow(*v)) {
@@ -387,7 +390,9 @@ int selectKind(ObjectReader& r, const std::string& key, const std::vector<std::s
 
 std::string notUsedBy(const std::string& noun, const std::string& kind,
                       const std::vector<std::string>& users) {
-  std::string text = "not used by a " + kind + " " + noun + " (only by ";
+  const bool vowel = !kind.empty() && std::string("aeiou").find(kind[0]) != std::string::npos;
+  std::string text =
+      std::string("not used by ") + (vowel ? "an " : "a ") + kind + " " + noun + " (only by ";
   for (std::size_t i = 0; i < users.size(); ++i) text += (i ? ", " : "") + users[i];
   return text + ")";
 }

@@ -10,12 +10,11 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "io/csv.h"
 #include "model/spec.h"
@@ -42,10 +41,10 @@ struct Limits {
   std::string describe() const;
 };
 Limits anyNumber();
-Limits positive();           // > 0
-Limits nonNegative();        // >= 0
-Limits atLeast(double lo);   // >= lo
-Limits fraction();           // in [0, 1]
+Limits positive();          // > 0
+Limits nonNegative();       // >= 0
+Limits atLeast(double lo);  // >= lo
+Limits fraction();          // in [0, 1]
 
 // "a" + "b" -> "a.b", "" + "b" -> "b", "a" + "" -> "a"; "a" + 2 -> "a[2]".
 std::string joinPath(const std::string& base, const std::string& key);
@@ -55,6 +54,9 @@ std::string indexPath(const std::string& base, std::size_t index);
 // so that the problem is reported at its path ("must be finite") with all the others.
 extern const std::string kOverflowMark;
 bool isOverflow(const Json& v);
+
+// True when a problem was recorded at `path` or inside it ("a.s" is inside "a", "a[1]" too).
+bool hasIssueAt(const Issues& issues, const std::string& path);
 
 // Readers of one value: each records its problems at `path` and returns nothing on error.
 std::optional<double> readNumber(const Json& v, const std::string& path, const Limits& limits,
@@ -102,12 +104,14 @@ class ObjectReader {
   std::optional<bool> boolean(const std::string& key, Need need);
   std::optional<std::string> string(const std::string& key, Need need, bool allow_empty);
   std::optional<std::string> choice(const std::string& key, const std::vector<std::string>& choices,
-                                    Need need, const std::map<std::string, std::string>& aliases = {});
+                                    Need need,
+                                    const std::map<std::string, std::string>& aliases = {});
   std::optional<spec::Vec3> vec3(const std::string& key, Need need, bool nonzero);
   std::optional<std::vector<double>> numbers(const std::string& key,
                                              const std::vector<std::size_t>& sizes,
                                              const Limits& limits, Need need);
-  std::optional<std::array<int, 2>> intPair(const std::string& key, const Limits& limits, Need need);
+  std::optional<std::array<int, 2>> intPair(const std::string& key, const Limits& limits,
+                                            Need need);
   std::optional<spec::Expr> expression(const std::string& key, Need need);
 
   // Reports every key present but never taken: `hint(key)` when it says something, else
@@ -124,7 +128,7 @@ class ObjectReader {
 // What a field accepts, for messages, docs and a schema.
 struct FieldInfo {
   std::string key;
-  std::string type;          // "number", "integer", "array of 3 numbers", "object", ...
+  std::string type;  // "number", "integer", "array of 3 numbers", "object", ...
   bool required = false;
   std::string constraint;    // "> 0", "nonzero", "one of ...", "" = none
   std::string default_text;  // for optional keys with a default; "" = none (left unset)
@@ -143,19 +147,28 @@ using Table = std::vector<Field<T>>;
 // An object whose accepted keys depend on a discriminating key ("type" of a body).
 template <class T>
 struct Kind {
-  std::string name;                               // value of the discriminating key
-  std::function<void(T&)> tag;                    // stores the kind into the spec
-  Table<T> fields;                                // keys accepted besides the common ones
-  std::function<void(ObjectReader&, T&)> check;   // checks across keys (may be empty)
+  std::string name;                              // value of the discriminating key
+  std::function<void(T&)> tag;                   // stores the kind into the spec
+  Table<T> fields;                               // keys accepted besides the common ones
+  std::function<void(ObjectReader&, T&)> check;  // checks across keys (may be empty)
 };
 
 template <class T>
 struct Kinds {
-  std::string noun;             // "body": messages say "not used by a beam body"
-  std::string key = "type";     // the discriminating key
-  Table<T> common;              // keys of every kind (read even when the kind is unknown)
+  Kinds(std::string noun_, Table<T> common_, std::vector<Kind<T>> kinds_,
+        std::string key_ = "type", std::string implicit_kind_ = "", std::string implicit_when_ = "")
+      : noun(std::move(noun_)),
+        common(std::move(common_)),
+        kinds(std::move(kinds_)),
+        key(std::move(key_)),
+        implicit_kind(std::move(implicit_kind_)),
+        implicit_when(std::move(implicit_when_)) {}
+
+  std::string noun;           // "body": messages say "not used by a beam body"
+  Table<T> common;            // keys of every kind (read even when the kind is unknown)
   std::vector<Kind<T>> kinds;
-  std::string implicit_kind;    // kind taken when `key` is absent but `implicit_when` is present
+  std::string key;            // the discriminating key
+  std::string implicit_kind;  // kind taken when `key` is absent but `implicit_when` is present
   std::string implicit_when;
 };
 
@@ -222,7 +235,9 @@ inline std::string defaultText(bool v) { return v ? "true" : "false"; }
 inline std::string defaultText(const std::string& v) { return v; }
 inline std::string defaultText(const spec::Expr& v) { return v.text; }
 template <class V>
-std::string defaultText(const std::optional<V>&) { return ""; }
+std::string defaultText(const std::optional<V>&) {
+  return "";
+}
 template <class V, std::size_t N>
 std::string defaultText(const std::array<V, N>& v) {
   std::string text = "[";
@@ -241,16 +256,15 @@ FieldInfo info(const std::string& key, const std::string& type, Need need,
 // Field factories: one line per key in the tables.
 template <class T, class M>
 Field<T> number(const std::string& key, M T::*member, const Limits& limits, Need need = kOptional) {
-  return {info(key, "number", need, limits.describe(), member),
-          [=](ObjectReader& r, T& out) {
+  return {info(key, "number", need, limits.describe(), member), [=](ObjectReader& r, T& out) {
             if (auto v = r.number(key, limits, need)) out.*member = *v;
           }};
 }
 
 template <class T>
-Field<T> integer(const std::string& key, int T::*member, const Limits& limits, Need need = kOptional) {
-  return {info(key, "integer", need, limits.describe(), member),
-          [=](ObjectReader& r, T& out) {
+Field<T> integer(const std::string& key, int T::*member, const Limits& limits,
+                 Need need = kOptional) {
+  return {info(key, "integer", need, limits.describe(), member), [=](ObjectReader& r, T& out) {
             if (auto v = r.integer(key, limits, need)) out.*member = *v;
           }};
 }
@@ -298,8 +312,7 @@ Field<T> intPair(const std::string& key, std::array<int, 2> T::*member, const Li
 
 template <class T>
 Field<T> expression(const std::string& key, spec::Expr T::*member, Need need = kRequired) {
-  return {info(key, "number or expression of t", need, "", member),
-          [=](ObjectReader& r, T& out) {
+  return {info(key, "number or expression of t", need, "", member), [=](ObjectReader& r, T& out) {
             if (auto v = r.expression(key, need)) out.*member = *v;
           }};
 }
@@ -310,14 +323,16 @@ Field<T> object(const std::string& key, M T::*member, const Table<M>& (*table)()
                 const std::string& definition, Need need = kOptional) {
   FieldInfo fi{key, "object", need == kRequired, "", "", definition};
   return {fi, [=](ObjectReader& r, T& out) {
-            if (const Json* v = r.take(key, need)) readObject(*v, r.pathOf(key), table(), out.*member, r.issues());
+            if (const Json* v = r.take(key, need))
+              readObject(*v, r.pathOf(key), table(), out.*member, r.issues());
           }};
 }
 
 // The `name` of a list item (checked for uniqueness by the list).
 template <class T>
 Field<T> name() {
-  FieldInfo fi{"name", "string", true, "unique within its list; not empty; no . , [ ] \" or control characters", "", ""};
+  const std::string rule = "unique in its list; not empty; no . , [ ] \" or control characters";
+  FieldInfo fi{"name", "string", true, rule, "", ""};
   return {fi, [](ObjectReader& r, T& out) {
             const Json* v = r.take("name", kRequired);
             if (!v) return;
