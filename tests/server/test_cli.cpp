@@ -1,0 +1,156 @@
+// The flexmbd command line, run as a process: exit codes, CSV and summary, --set, bad input
+// leaves the output untouched, a failed run keeps its rows.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "io/csv.h"
+#include "support/fixture.h"
+
+namespace flexmbd {
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+Result runCli(const std::string& args) {
+  const std::string dir = ::testing::TempDir();
+  const std::string out = dir + "/cli_out.txt", err = dir + "/cli_err.txt";
+  const std::string cmd = std::string(FLEXMBD_BINARY) + " " + args + " >" + out + " 2>" + err;
+  const int st = std::system(cmd.c_str());
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(out), slurp(err)};
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string lastLine(const std::string& s) {
+  std::string t = s;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  return t.substr(t.rfind('\n') == std::string::npos ? 0 : t.rfind('\n') + 1);
+}
+
+const std::string kModels = FLEXMBD_MODELS_DIR;
+
+TEST(Cli, RunWritesCsvAndEndsWithAJsonSummary) {
+  const std::string csv = ::testing::TempDir() + "/pendulum.csv";
+  const Result r = runCli("run " + kModels + "/pendulum.json --out " + csv + " --t-end 0.1 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string summary = lastLine(r.err);
+  EXPECT_EQ(summary.rfind("{\"status\":\"ok\",\"steps\":100,\"cpu_s\":", 0), 0u) << summary;
+  EXPECT_NE(summary.find("\"t\":0.1,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"rtf\":"), std::string::npos) << summary;
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.rfind("t,ball.x,ball.y,ball.z,e.kinetic,e.potential,e.strain,e.total,"
+                       "c.position,c.velocity,pivot.fx,pivot.fy,pivot.fz,pivot.tx,pivot.ty,pivot.tz\n", 0), 0u);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 11);
+}
+
+TEST(Cli, NumbersReadBackExactly) {
+  // The CSV on stdout is the same run as the library's: compare the last row bit for bit.
+  const Result r = runCli("run " + kModels + "/pendulum.json --t-end 0.05 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string json = test::readModel("pendulum.json");
+  ASSERT_TRUE(io::applyOverrides(json, {{"solver.t_end", "0.05"}}).empty());
+  auto sim = test::build(json);
+  std::vector<double> last;
+  double t_last = 0;
+  sim->run([&](double t, const std::vector<double>& v) { last = v, t_last = t; });
+  std::string expected = io::formatNumber(t_last);
+  for (double x : last) expected += "," + io::formatNumber(x);
+  EXPECT_EQ(lastLine(r.out), expected);
+  std::stringstream row(lastLine(r.out));
+  std::string cell;
+  std::getline(row, cell, ',');
+  for (double x : last) {
+    std::getline(row, cell, ',');
+    EXPECT_EQ(std::strtod(cell.c_str(), nullptr), x);
+  }
+}
+
+TEST(Cli, SetOverridesAndBadPaths) {
+  Result r = runCli("run " + kModels + "/double-pendulum.json --quiet --set solver.t_end=0.02 "
+                    "--set bodies.lower.material.density=1000 --set solver.integrator=abm-pece");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(lastLine(r.err).find("\"steps\":20"), std::string::npos) << r.err;
+  r = runCli("run " + kModels + "/double-pendulum.json --set bodies.nobody.mass=1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bodies.nobody"), std::string::npos) << r.err;
+  r = runCli("run " + kModels + "/double-pendulum.json --set solver.stepp=1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("solver.stepp"), std::string::npos) << r.err;
+}
+
+TEST(Cli, InvalidModelsExitTwoListEveryProblemAndWriteNothing) {
+  const std::string model = writeTemp("bad.json", R"J({"bodies": [
+      {"name": "ball", "type": "rigid", "mass": -1, "inertia": [1, 1, 1], "colour": "red"}],
+    "joints": [{"name": "j", "type": "spherical", "a": {"body": "ghost"}, "b": {"body": "ground"}}]})J");
+  const std::string csv = writeTemp("keep.csv", "precious\n");
+  const Result r = runCli("run " + model + " --out " + csv);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(model + ": bodies.ball.mass: must be > 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bodies.ball.colour"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ghost"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(csv), "precious\n");
+  // Empty file, non-finite number, point off its body, missing file.
+  EXPECT_EQ(runCli("check " + writeTemp("empty.json", "")).code, 2);
+  EXPECT_EQ(runCli("check " + writeTemp("inf.json", R"({"gravity": [0, 0, -1e999]})")).code, 2);
+  const std::string off = writeTemp("off.json", R"J({"bodies": [{"name": "rod", "type": "beam",
+      "from": [0, 0, 0], "to": [1, 0, 0], "section": {"shape": "circle", "diameter": 0.01},
+      "material": {"density": 7800, "youngs_modulus": 2e11}, "formulation": {"type": "rigid"}}],
+    "joints": [{"name": "j", "type": "spherical", "a": {"body": "rod", "s": 1.5}, "b": {"body": "ground"}}]})J");
+  const Result o = runCli("check " + off);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("joints.j.a.s"), std::string::npos) << o.err;
+  EXPECT_EQ(runCli("check /nonexistent/model.json").code, 2);
+}
+
+TEST(Cli, FailedRunExitsThreeAndKeepsRows) {
+  const std::string model = writeTemp("stiff.json", R"J({"gravity": [0, 0, 0],
+    "bodies": [{"name": "m", "type": "rigid", "mass": 1.0, "inertia": [0.01, 0.01, 0.01], "position": [1.01, 0, 0]}],
+    "forces": [{"name": "s", "type": "spring_damper", "a": {"body": "m"}, "b": {"body": "ground"},
+                "stiffness": 1e9, "free_length": 1.0}],
+    "sensors": [{"name": "p", "type": "position", "at": {"body": "m"}}],
+    "solver": {"t_end": 1.0, "integrator": "abm-pece", "step": 1e-3}})J");
+  const std::string csv = ::testing::TempDir() + "/stiff.csv";
+  const Result r = runCli("run " + model + " --out " + csv);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("at t = "), std::string::npos) << r.err;
+  EXPECT_NE(lastLine(r.err).find("\"status\":\"failed\""), std::string::npos) << r.err;
+  const std::string text = slurp(csv);
+  EXPECT_GE(std::count(text.begin(), text.end(), '\n'), 3);
+}
+
+TEST(Cli, UsageErrorsExitOne) {
+  EXPECT_EQ(runCli("").code, 1);
+  EXPECT_EQ(runCli("frobnicate").code, 1);
+  EXPECT_EQ(runCli("run").code, 1);
+  EXPECT_EQ(runCli("run " + kModels + "/pendulum.json --bogus").code, 1);
+}
+
+TEST(Cli, CheckPrintsCoordinatesAndConstraints) {
+  const Result r = runCli("check " + kModels + "/slider-crank.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("crank: rigid, 7 coordinates"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("guide: prismatic, 5 equations"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("coordinates: 21, constraint equations: 20"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace flexmbd
