@@ -19,6 +19,17 @@ Constraint::Constraint(std::string name, std::string type, Body* a, int marker_a
     k.Jv = MatX::Zero(3, n);
   }
   v_ab_ = VecX::Zero(n);
+  Jd_ = Jw_ = MatX::Zero(3, n);
+  // Quantities each row kind reads: index (0 | 4) + Quantity.
+  auto need = [&](bool on_a, Quantity q) { needed_[(on_a ? 0 : 4) + static_cast<int>(q)] = true; };
+  for (const auto& r : rows_) {
+    const bool positions = r.kind == RowKind::Point || r.kind == RowKind::Dot2;
+    if (positions) need(true, Quantity::Position), need(false, Quantity::Position);
+    if (r.kind == RowKind::Dot1) need(true, r.axis_a), need(false, r.axis_b);
+    if (r.kind == RowKind::Dot2) need(false, r.axis_b);
+    if (r.kind == RowKind::Angle)
+      need(true, Quantity::AxisX), need(false, Quantity::AxisX), need(false, Quantity::AxisY);
+  }
 }
 
 // Values and Jacobians of both markers' positions and axes, over [q_a, q_b].
@@ -31,6 +42,7 @@ void Constraint::evalKinematics(const PairState& s) {
     Body& body = on_a ? *a_ : *b_;
     const int col = on_a ? 0 : na, n = on_a ? na : nb;
     for (int k = 0; k < 4; ++k) {
+      if (!needed_[side * 4 + k]) continue;
       Kin& q = kin(on_a, static_cast<Quantity>(k));
       body.kinematics(static_cast<Quantity>(k), on_a ? ma_ : mb_, on_a ? s.qa : s.qb,
                       on_a ? s.va : s.vb, q.x, q.J.middleCols(col, n), q.Jv.middleCols(col, n));
@@ -44,9 +56,10 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
   const Kin& pa = kin(true, Quantity::Position);
   const Kin& pb = kin(false, Quantity::Position);
   const Vec3 d = pa.x - pb.x;
-  const MatX Jd = pa.J - pb.J;
+  Jd_ = pa.J - pb.J;
+  const MatX& Jd = Jd_;
   const Vec3 dd = Jd * v;
-  const Vec3 ddq = (pa.Jv - pb.Jv) * v;  // d_ddot minus Jd a
+  const Vec3 ddq = pa.Jv * v - pb.Jv * v;  // d_ddot minus Jd a
   int i = 0;
   for (const auto& r : rows_) {
     switch (r.kind) {
@@ -83,7 +96,8 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
         const Kin& xb = kin(false, Quantity::AxisX);
         const Kin& yb = kin(false, Quantity::AxisY);
         const Vec3 w = c * yb.x - sn * xb.x;
-        const MatX Jw = c * yb.J - sn * xb.J;
+        Jw_ = c * yb.J - sn * xb.J;
+        const MatX& Jw = Jw_;
         const Vec3 w_t = -(sn * yb.x + c * xb.x) * thd;
         const Vec3 w_tt = -(c * yb.x - sn * xb.x) * thd * thd - (sn * yb.x + c * xb.x) * thdd;
         const Vec3 xad = xa.J * v;
@@ -136,8 +150,8 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
       case RowKind::Dot2: {
         const double l = lambda[i];
         const Kin& w = kin(false, r.axis_b);
-        const MatX Jd = pa.J - pb.J;
-        H += l * (w.J.transpose() * Jd + Jd.transpose() * w.J);
+        Jd_ = pa.J - pb.J;
+        H += l * (w.J.transpose() * Jd_ + Jd_.transpose() * w.J);
         addBodyHessian(false, r.axis_b, s, l * d, H);
         addBodyHessian(true, Quantity::Position, s, l * w.x, H);
         addBodyHessian(false, Quantity::Position, s, -l * w.x, H);
@@ -151,8 +165,8 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
         const Kin& xb = kin(false, Quantity::AxisX);
         const Kin& yb = kin(false, Quantity::AxisY);
         const Vec3 w = c * yb.x - sn * xb.x;
-        const MatX Jw = c * yb.J - sn * xb.J;
-        H += l * (xa.J.transpose() * Jw + Jw.transpose() * xa.J);
+        Jw_ = c * yb.J - sn * xb.J;
+        H += l * (xa.J.transpose() * Jw_ + Jw_.transpose() * xa.J);
         addBodyHessian(true, Quantity::AxisX, s, l * w, H);
         addBodyHessian(false, Quantity::AxisY, s, l * c * xa.x, H);
         addBodyHessian(false, Quantity::AxisX, s, -l * sn * xa.x, H);

@@ -73,7 +73,9 @@ class Constraint final {
   std::vector<ConstraintRow> rows_;
   int rows_count_ = 0;
   Kin kin_[8];
+  bool needed_[8] = {};  // which quantities the rows use (positions, axes of a and b)
   VecX v_ab_;
+  MatX Jd_, Jw_;         // scratch: d(p_a - p_b)/dq, d(w)/dq
 };
 
 }  // namespace flexmbd

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -26,16 +27,20 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// A file name of this process's own (ctest runs tests as parallel processes).
+std::string tempPath(const std::string& name) {
+  return ::testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
+}
+
 Result runCli(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/cli_out.txt", err = dir + "/cli_err.txt";
+  const std::string out = tempPath("cli_out.txt"), err = tempPath("cli_err.txt");
   const std::string cmd = std::string(FLEXMBD_BINARY) + " " + args + " >" + out + " 2>" + err;
   const int st = std::system(cmd.c_str());
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(out), slurp(err)};
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = tempPath(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -49,7 +54,7 @@ std::string lastLine(const std::string& s) {
 const std::string kModels = FLEXMBD_MODELS_DIR;
 
 TEST(Cli, RunWritesCsvAndEndsWithAJsonSummary) {
-  const std::string csv = ::testing::TempDir() + "/pendulum.csv";
+  const std::string csv = tempPath("pendulum.csv");
   const Result r = runCli("run " + kModels + "/pendulum.json --out " + csv + " --t-end 0.1 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string summary = lastLine(r.err);
@@ -128,7 +133,7 @@ TEST(Cli, FailedRunExitsThreeAndKeepsRows) {
                 "stiffness": 1e9, "free_length": 1.0}],
     "sensors": [{"name": "p", "type": "position", "at": {"body": "m"}}],
     "solver": {"t_end": 1.0, "integrator": "abm-pece", "step": 1e-3}})J");
-  const std::string csv = ::testing::TempDir() + "/stiff.csv";
+  const std::string csv = tempPath("stiff.csv");
   const Result r = runCli("run " + model + " --out " + csv);
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("at t = "), std::string::npos) << r.err;
