@@ -85,6 +85,9 @@ RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& prog
     r.warnings.push_back("output_step rounded to a multiple of the step: " +
                          std::to_string(r.output_step) + " s");
 
+  if (so.rtol || so.atol)
+    r.warnings.push_back("solver.rtol/atol ignored: '" + so.integrator +
+                         "' integrates with a fixed step");
   IntegratorOptions io;
   io.alpha = so.alpha;
   io.max_iterations = so.max_iterations;

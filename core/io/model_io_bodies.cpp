@@ -83,13 +83,10 @@ std::optional<spec::Quat> readQuaternion(const Json& v, const std::string& path,
 }
 
 Field<Body> inertiaField() {
-  FieldInfo fi{"inertia",
-               "array of 3 or 9 numbers",
-               false,
-               "about the CM in body axes: principal moments, or a row-major symmetric positive "
-               "definite tensor; moments satisfy the triangle inequality",
-               "",
-               ""};
+  FieldInfo fi{"inertia", "array of 3 or 9 numbers", false, "", "", ""};
+  fi.constraint =
+      "about the CM in body axes: principal moments, or a row-major symmetric positive definite "
+      "tensor; moments satisfy the triangle inequality";
   return {fi, [](ObjectReader& r, Body& b) {
             if (const Json* v = r.take("inertia", kOptional)) {
               if (auto I = readInertia(*v, r.pathOf("inertia"), r.issues())) b.inertia = *I;
@@ -98,9 +95,8 @@ Field<Body> inertiaField() {
 }
 
 Field<Body> orientationField() {
-  FieldInfo fi{"orientation",  "array of 4 numbers",
-               false,          "unit quaternion [w, x, y, z]",
-               "[1, 0, 0, 0]", ""};
+  FieldInfo fi{"orientation", "array of 4 numbers", false, "", "[1, 0, 0, 0]", ""};
+  fi.constraint = "unit quaternion [w, x, y, z]";
   return {fi, [](ObjectReader& r, Body& b) {
             if (const Json* v = r.take("orientation", kOptional)) {
               if (auto q = readQuaternion(*v, r.pathOf("orientation"), r.issues()))
@@ -132,14 +128,12 @@ Field<Body> kindObject(const std::string& key, M Body::*member, const Kinds<M>& 
           }};
 }
 
-// Rigid: mass and inertia given, or computed from the shape and a density.
+// Rigid: mass and inertia given (a density is then unused), or computed from the shape and
+// a density.
 void checkRigid(ObjectReader& r, Body&) {
   const bool mass = r.has("mass"), inertia = r.has("inertia");
   const bool shape = r.has("shape"), density = r.has("density");
-  if (mass && inertia) {
-    if (density) r.error("density", "not used when mass and inertia are given");
-    return;
-  }
+  if (mass && inertia) return;
   if (!mass && !inertia && shape && density) return;
   std::string detail;
   if (mass != inertia) {
@@ -171,8 +165,8 @@ void checkPlate(ObjectReader& r, Body& b) {
 
 // Box edges: three lengths > 0.
 Field<spec::Shape> boxSize() {
-  FieldInfo fi{
-      "size", "array of 3 numbers", true, "each > 0; full edge lengths along body x, y, z", "", ""};
+  FieldInfo fi{"size", "array of 3 numbers", true, "", "", ""};
+  fi.constraint = "each > 0; full edge lengths along body x, y, z";
   return {fi, [](ObjectReader& r, spec::Shape& s) {
             if (auto v = r.numbers("size", {3}, positive(), kRequired))
               s.size = {(*v)[0], (*v)[1], (*v)[2]};
@@ -210,8 +204,7 @@ Table<Body> beamFields() {
       vec3("up", &Body::up, kOptional, true),
       kindObject("section", &Body::section, sectionKinds, "section", kRequired),
       object("material", &Body::material, materialTable, "material", kRequired),
-      object("formulation", &Body::formulation, beamFormulationTable, "beam formulation",
-             kRequired),
+      object("formulation", &Body::formulation, beamFormulationTable, "beam formulation"),
       vec3("velocity", &Body::velocity),
       vec3("angular_velocity", &Body::angular_velocity),
   };
@@ -224,8 +217,7 @@ Table<Body> plateFields() {
       vec3("v", &Body::v, kRequired, true),
       number("thickness", &Body::thickness, positive(), kRequired),
       object("material", &Body::material, materialTable, "material", kRequired),
-      object("formulation", &Body::formulation, plateFormulationTable, "plate formulation",
-             kRequired),
+      object("formulation", &Body::formulation, plateFormulationTable, "plate formulation"),
       vec3("velocity", &Body::velocity),
       vec3("angular_velocity", &Body::angular_velocity),
   };

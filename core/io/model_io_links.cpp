@@ -28,8 +28,8 @@ Field<T> point(const std::string& key, PointRef T::*member) {
 
 // Plate coordinates: two fractions in [0, 1].
 Field<PointRef> uvField() {
-  FieldInfo fi{"uv", "array of 2 numbers", false, "each in [0, 1]; fractions along u and v", "",
-               ""};
+  FieldInfo fi{"uv", "array of 2 numbers", false, "", "", ""};
+  fi.constraint = "each in [0, 1]; fractions along u and v";
   return {fi, [](ObjectReader& r, PointRef& p) {
             if (auto v = r.numbers("uv", {2}, fraction(), kOptional)) p.uv = {{(*v)[0], (*v)[1]}};
           }};

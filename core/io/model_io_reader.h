@@ -155,8 +155,8 @@ struct Kind {
 
 template <class T>
 struct Kinds {
-  Kinds(std::string noun_, Table<T> common_, std::vector<Kind<T>> kinds_,
-        std::string key_ = "type", std::string implicit_kind_ = "", std::string implicit_when_ = "")
+  Kinds(std::string noun_, Table<T> common_, std::vector<Kind<T>> kinds_, std::string key_ = "type",
+        std::string implicit_kind_ = "", std::string implicit_when_ = "")
       : noun(std::move(noun_)),
         common(std::move(common_)),
         kinds(std::move(kinds_)),
@@ -164,8 +164,8 @@ struct Kinds {
         implicit_kind(std::move(implicit_kind_)),
         implicit_when(std::move(implicit_when_)) {}
 
-  std::string noun;           // "body": messages say "not used by a beam body"
-  Table<T> common;            // keys of every kind (read even when the kind is unknown)
+  std::string noun;  // "body": messages say "not used by a beam body"
+  Table<T> common;   // keys of every kind (read even when the kind is unknown)
   std::vector<Kind<T>> kinds;
   std::string key;            // the discriminating key
   std::string implicit_kind;  // kind taken when `key` is absent but `implicit_when` is present

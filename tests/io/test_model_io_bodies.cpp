@@ -134,8 +134,8 @@ TEST(ModelIoBodies, RigidNeedsMassAndInertiaOrShapeAndDensity) {
   EXPECT_TRUE(onlyIssue(rigid(R"(, "shape": { "type": "sphere", "radius": 1 })"), "bodies.ball",
                         "density is missing"));
   EXPECT_TRUE(onlyIssue(rigid(R"(, "density": 1000)"), "bodies.ball", "shape is missing"));
-  EXPECT_TRUE(onlyIssue(rigidWithMass(R"(, "density": 1000)"), "bodies.ball.density",
-                        "not used when mass and inertia are given"));
+  // With mass and inertia given, a density (for the display shape) is allowed and unused.
+  EXPECT_TRUE(valid(rigidWithMass(R"(, "density": 1000)")));
   EXPECT_TRUE(onlyIssue(rigid(R"(, "density": 0, "shape": { "type": "sphere", "radius": 1 })"),
                         "bodies.ball.density", "must be > 0"));
 }
@@ -238,7 +238,7 @@ TEST(ModelIoBodies, BeamGeometry) {
   EXPECT_TRUE(valid(beamGeometry(R"("from": [0, 0, 0], "to": [1, 0, 0], "up": [1, 1e-6, 0])")));
 }
 
-TEST(ModelIoBodies, BeamRequiresSectionMaterialFormulation) {
+TEST(ModelIoBodies, BeamRequiresSectionAndMaterialAndDefaultsToRigid) {
   EXPECT_TRUE(onlyIssue(withBodies(R"({ "name": "beam", "type": "beam", "from": [0, 0, 0],
       "to": [1, 0, 0], "section": { "shape": "circle", "diameter": 0.1 },
       "formulation": { "type": "rigid" } })"),
@@ -247,10 +247,11 @@ TEST(ModelIoBodies, BeamRequiresSectionMaterialFormulation) {
       "to": [1, 0, 0], "material": { "density": 1, "youngs_modulus": 1 },
       "formulation": { "type": "rigid" } })"),
                         "bodies.beam.section", "is required"));
-  EXPECT_TRUE(onlyIssue(withBodies(R"({ "name": "beam", "type": "beam", "from": [0, 0, 0],
+  spec::Model m;
+  ASSERT_TRUE(valid(withBodies(R"({ "name": "beam", "type": "beam", "from": [0, 0, 0],
       "to": [1, 0, 0], "material": { "density": 1, "youngs_modulus": 1 },
-      "section": { "shape": "circle", "diameter": 0.1 } })"),
-                        "bodies.beam.formulation", "is required"));
+      "section": { "shape": "circle", "diameter": 0.1 } })"), m));
+  EXPECT_EQ(m.bodies[0].formulation.type, "rigid");
 }
 
 TEST(ModelIoBodies, Sections) {
