@@ -95,8 +95,7 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
         const Kin& xa = kin(true, Quantity::AxisX);
         const Kin& xb = kin(false, Quantity::AxisX);
         const Kin& yb = kin(false, Quantity::AxisY);
-        const Vec3 w = c * yb.x - sn * xb.x;
-        Jw_ = c * yb.J - sn * xb.J;
+        const Vec3 w = drivenAxis(c, sn);
         const MatX& Jw = Jw_;
         const Vec3 w_t = -(sn * yb.x + c * xb.x) * thd;
         const Vec3 w_tt = -(c * yb.x - sn * xb.x) * thd * thd - (sn * yb.x + c * xb.x) * thdd;
@@ -113,6 +112,15 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
     }
     i += rowCount(r.kind);
   }
+}
+
+// w = cos(theta) y_b - sin(theta) x_b, the axis of b that x_a must stay perpendicular to;
+// its Jacobian goes to Jw_.
+Vec3 Constraint::drivenAxis(double c, double sn) {
+  const Kin& xb = kin(false, Quantity::AxisX);
+  const Kin& yb = kin(false, Quantity::AxisY);
+  Jw_ = c * yb.J - sn * xb.J;
+  return c * yb.x - sn * xb.x;
 }
 
 void Constraint::addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f,
@@ -162,10 +170,7 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
         const double th = (*r.drive)(t);
         const double c = std::cos(th), sn = std::sin(th);
         const Kin& xa = kin(true, Quantity::AxisX);
-        const Kin& xb = kin(false, Quantity::AxisX);
-        const Kin& yb = kin(false, Quantity::AxisY);
-        const Vec3 w = c * yb.x - sn * xb.x;
-        Jw_ = c * yb.J - sn * xb.J;
+        const Vec3 w = drivenAxis(c, sn);
         H += l * (xa.J.transpose() * Jw_ + Jw_.transpose() * xa.J);
         addBodyHessian(true, Quantity::AxisX, s, l * w, H);
         addBodyHessian(false, Quantity::AxisY, s, l * c * xa.x, H);

@@ -64,6 +64,7 @@ class Constraint final {
   };
   void evalKinematics(const PairState& s);
   Kin& kin(bool on_a, Quantity q) { return kin_[(on_a ? 0 : 4) + static_cast<int>(q)]; }
+  Vec3 drivenAxis(double c, double sn);
   void addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f, RefMat H);
 
   std::string name_, type_;
