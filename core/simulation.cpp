@@ -124,7 +124,8 @@ RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& prog
       r.error = at(state_.t) + e.what();
       break;
     }
-    state_.t = k == steps ? so.t_end : k * h;  // no accumulated round-off in t
+    // t from the step count in extended precision: no accumulated round-off in t.
+    state_.t = static_cast<double>(static_cast<long double>(so.t_end) * k / steps);
     system_->energies(state_.t, state_.q, state_.v, kin, pot, strain);
     const std::string why = divergence(kin + pot + strain);
     if (!why.empty()) {

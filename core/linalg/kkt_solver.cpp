@@ -20,6 +20,8 @@ class KluSolver final : public KktSolver {
   void analyze(const SparseMatrix& A) override {
     if (symbolic_) klu_free_symbolic(&symbolic_, &common_);
     if (numeric_) klu_free_numeric(&numeric_, &common_);
+    empty_ = A.rows() == 0;  // a model without coordinates: nothing to factor
+    if (empty_) return;
     symbolic_ = klu_analyze(static_cast<int>(A.rows()), const_cast<int*>(A.outerIndexPtr()),
                             const_cast<int*>(A.innerIndexPtr()), &common_);
     if (!symbolic_) throw std::runtime_error("KLU: symbolic analysis failed");
@@ -27,6 +29,7 @@ class KluSolver final : public KktSolver {
 
   bool factorize(const SparseMatrix& A) override {
     ++factorizations_;
+    if (empty_) return true;
     int* Ap = const_cast<int*>(A.outerIndexPtr());
     int* Ai = const_cast<int*>(A.innerIndexPtr());
     double* Ax = const_cast<double*>(A.valuePtr());
@@ -45,6 +48,7 @@ class KluSolver final : public KktSolver {
   }
 
   void solve(Eigen::Ref<Eigen::VectorXd> b) override {
+    if (empty_) return;
     klu_solve(symbolic_, numeric_, static_cast<int>(b.size()), 1, b.data(), &common_);
   }
 
@@ -53,17 +57,23 @@ class KluSolver final : public KktSolver {
   klu_symbolic* symbolic_ = nullptr;
   klu_numeric* numeric_ = nullptr;
   double rgrowth_full_ = 1.0;
+  bool empty_ = false;
 };
 
 class UmfpackSolver final : public KktSolver {
  public:
-  void analyze(const SparseMatrix& A) override { lu_.analyzePattern(A); }
+  void analyze(const SparseMatrix& A) override {
+    empty_ = A.rows() == 0;
+    if (!empty_) lu_.analyzePattern(A);
+  }
   bool factorize(const SparseMatrix& A) override {
     ++factorizations_;
+    if (empty_) return true;
     lu_.factorize(A);
     return lu_.info() == Eigen::Success;
   }
   void solve(Eigen::Ref<Eigen::VectorXd> b) override {
+    if (empty_) return;
     x_ = lu_.solve(b);
     b = x_;
   }
@@ -71,6 +81,7 @@ class UmfpackSolver final : public KktSolver {
  private:
   Eigen::UmfPackLU<SparseMatrix> lu_;
   Eigen::VectorXd x_;
+  bool empty_ = false;
 };
 
 }  // namespace
