@@ -113,10 +113,12 @@ int run(const std::vector<std::string>& args) {
   const bool tty = !quiet && isatty(STDERR_FILENO);
   const auto wall0 = std::chrono::steady_clock::now();
   const double t_end = m.model.solver.t_end;
+  double last_print = 0.0;
   auto progress = [&](double t, long steps) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    if (!tty || wall < 1.0) return;
+    if (!tty || wall < 1.0 || wall - last_print < 0.25) return;
+    last_print = wall;
     std::fprintf(stderr, "\r  t = %.6g / %.6g s (%3.0f%%), %ld steps, %.1f s", t, t_end,
                  100 * t / t_end, steps, wall);
   };

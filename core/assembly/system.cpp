@@ -187,10 +187,8 @@ void MultibodySystem::assembleKkt(const VecX& a, const VecX& lambda, const KktCo
     b.addIterationMatrix(q_.segment(o, n), v_.segment(o, n), a.segment(o, n), gravity_, c.cM,
                          c.cK, c.cC, B);
     if (nr > 0) {
-      if (c.cK != 0.0) {
-        MatX& H = B;  // intrinsic Hessian adds to the body block
-        b.addIntrinsicHessian(lambda.segment(body_row_[i], nr) * c.cK, H);
-      }
+      // The intrinsic constraints' Hessian adds to the body block.
+      if (c.cK != 0.0) b.addIntrinsicHessian(lambda.segment(body_row_[i], nr), c.cK, B);
       P.add(intr_J_[i], intr_J_vals_[i]);
       P.addTransposed(intr_JT_[i], intr_J_vals_[i], c.cL);
     }

@@ -87,13 +87,15 @@ class Body {
   }
 
   // Number of intrinsic constraints (e.g. Euler parameter normalization) and their terms:
-  // Phi (rows), Phi_q (rows x size), gamma (rows) and adds d(Phi_q^T lambda)/dq to H.
+  // Phi (rows), Phi_q (rows x size), gamma (rows) and adds c d(Phi_q^T lambda)/dq to H.
   virtual int intrinsicRows() const { return 0; }
   virtual void intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec phi, RefMat Phi_q,
                                     RefVec gamma) const {
     (void)q, (void)v, (void)phi, (void)Phi_q, (void)gamma;
   }
-  virtual void addIntrinsicHessian(const CRefVec& lambda, RefMat H) const { (void)lambda, (void)H; }
+  virtual void addIntrinsicHessian(const CRefVec& lambda, double c, RefMat H) const {
+    (void)lambda, (void)c, (void)H;
+  }
 
  protected:
   explicit Body(std::string name) : name_(std::move(name)) {}

@@ -73,7 +73,8 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
         const Kin& u = kin(true, r.axis_a);
         const Kin& w = kin(false, r.axis_b);
         out.phi[i] = u.x.dot(w.x);
-        out.J.row(i) = w.x.transpose() * u.J + u.x.transpose() * w.J;
+        out.J.row(i).noalias() = w.x.transpose() * u.J;
+        out.J.row(i).noalias() += u.x.transpose() * w.J;
         out.phi_t[i] = 0.0;
         out.gamma[i] = -(w.x.dot(u.Jv * v) + u.x.dot(w.Jv * v) + 2 * (u.J * v).dot(w.J * v));
         break;
@@ -82,7 +83,8 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
         const Kin& w = kin(false, r.axis_b);
         const double st = r.drive ? (*r.drive)(t) : 0.0;
         out.phi[i] = w.x.dot(d) - r.offset - st;
-        out.J.row(i) = d.transpose() * w.J + w.x.transpose() * Jd;
+        out.J.row(i).noalias() = d.transpose() * w.J;
+        out.J.row(i).noalias() += w.x.transpose() * Jd;
         out.phi_t[i] = r.drive ? -r.drive->dt(t) : 0.0;
         out.gamma[i] = -(d.dot(w.Jv * v) + w.x.dot(ddq) + 2 * (w.J * v).dot(dd)) +
                        (r.drive ? r.drive->dt2(t) : 0.0);
@@ -101,11 +103,12 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
         const Vec3 w_tt = -(c * yb.x - sn * xb.x) * thd * thd - (sn * yb.x + c * xb.x) * thdd;
         const Vec3 xad = xa.J * v;
         out.phi[i] = xa.x.dot(w);
-        out.J.row(i) = w.transpose() * xa.J + xa.x.transpose() * Jw;
+        out.J.row(i).noalias() = w.transpose() * xa.J;
+        out.J.row(i).noalias() += xa.x.transpose() * Jw;
         out.phi_t[i] = xa.x.dot(w_t);
-        const double quad = w.dot(xa.Jv * v) + xa.x.dot((c * yb.Jv - sn * xb.Jv) * v) +
-                            2 * xad.dot(Jw * v);
-        const double mixed = w_t.dot(xad) - xa.x.dot(((sn * yb.J + c * xb.J) * v) * thd);
+        const Vec3 wqd = c * (yb.Jv * v) - sn * (xb.Jv * v);
+        const double quad = w.dot(xa.Jv * v) + xa.x.dot(wqd) + 2 * xad.dot(Jw * v);
+        const double mixed = w_t.dot(xad) - xa.x.dot(sn * (yb.J * v) + c * (xb.J * v)) * thd;
         out.gamma[i] = -quad - 2 * mixed - xa.x.dot(w_tt);
         break;
       }
@@ -150,7 +153,8 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
         const double l = lambda[i];
         const Kin& u = kin(true, r.axis_a);
         const Kin& w = kin(false, r.axis_b);
-        H += l * (u.J.transpose() * w.J + w.J.transpose() * u.J);
+        H.noalias() += l * u.J.transpose() * w.J;
+        H.noalias() += l * w.J.transpose() * u.J;
         addBodyHessian(true, r.axis_a, s, l * w.x, H);
         addBodyHessian(false, r.axis_b, s, l * u.x, H);
         break;
@@ -159,7 +163,8 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
         const double l = lambda[i];
         const Kin& w = kin(false, r.axis_b);
         Jd_ = pa.J - pb.J;
-        H += l * (w.J.transpose() * Jd_ + Jd_.transpose() * w.J);
+        H.noalias() += l * w.J.transpose() * Jd_;
+        H.noalias() += l * Jd_.transpose() * w.J;
         addBodyHessian(false, r.axis_b, s, l * d, H);
         addBodyHessian(true, Quantity::Position, s, l * w.x, H);
         addBodyHessian(false, Quantity::Position, s, -l * w.x, H);
@@ -171,7 +176,8 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
         const double c = std::cos(th), sn = std::sin(th);
         const Kin& xa = kin(true, Quantity::AxisX);
         const Vec3 w = drivenAxis(c, sn);
-        H += l * (xa.J.transpose() * Jw_ + Jw_.transpose() * xa.J);
+        H.noalias() += l * xa.J.transpose() * Jw_;
+        H.noalias() += l * Jw_.transpose() * xa.J;
         addBodyHessian(true, Quantity::AxisX, s, l * w, H);
         addBodyHessian(false, Quantity::AxisY, s, l * c * xa.x, H);
         addBodyHessian(false, Quantity::AxisX, s, -l * sn * xa.x, H);

@@ -15,7 +15,7 @@ class PointForce final : public ForceElement {
   void addForces(double t, const PairState& s, RefVec Q) override {
     Vec3 x;
     a_->kinematics(Quantity::Position, marker_, s.qa, s.va, x, J_, Jv_);
-    Q.head(a_->size()) += J_.transpose() * (value_(t) * direction_);
+    Q.head(a_->size()).noalias() += J_.transpose() * (value_(t) * direction_);
   }
   // The point moves with the body while F stays fixed in world: -dQ/dq = -d(J^T F)/dq.
   void addJacobian(double t, const PairState& s, double cK, double, RefMat out) override {

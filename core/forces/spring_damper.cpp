@@ -17,12 +17,13 @@ class SpringDamper final : public ForceElement {
     Jtmp_ = MatX::Zero(3, n);
     Jvtmp_ = MatX::Zero(3, n);
     v_ = VecX::Zero(n);
+    dl_ = dldot_ = Eigen::RowVectorXd::Zero(n);
   }
 
   void addForces(double, const PairState& s, RefVec Q) override {
     evaluate(s);
     // Tension f pulls a towards b: Q = -f Jd^T n.
-    Q -= tension() * (Jd_.transpose() * n_);
+    Q.noalias() -= tension() * (Jd_.transpose() * n_);
   }
 
   void addJacobian(double, const PairState& s, double cK, double cC, RefMat out) override {
@@ -32,13 +33,20 @@ class SpringDamper final : public ForceElement {
     if (cK != 0.0) {
       // -dQ/dq = Jd^T [n df/dq + f dn/dq] + d(Jd^T (f n))/dq, with
       // dn/dq = P Jd, dl/dq = n^T Jd, dl_dot/dq = d_dot^T P Jd + n^T d(Jd v)/dq.
-      const Eigen::RowVectorXd dl = n_.transpose() * Jd_;
-      const Eigen::RowVectorXd dldot = (P * ddot_).transpose() * Jd_ + n_.transpose() * Jdv_;
-      out += cK * (Jd_.transpose() * (n_ * (k_ * dl + c_ * dldot) + f * P * Jd_));
+      dl_.noalias() = n_.transpose() * Jd_;
+      dldot_.noalias() = (P * ddot_).transpose() * Jd_;
+      dldot_.noalias() += n_.transpose() * Jdv_;
+      dldot_ = k_ * dl_ + c_ * dldot_;  // df/dq
+      Jtmp_.noalias() = n_ * dldot_;
+      Jtmp_.noalias() += f * P * Jd_;
+      out.noalias() += cK * Jd_.transpose() * Jtmp_;
       addPairHessian(s, cK * f * n_, out);
     }
     // -dQ/dv = c Jd^T n n^T Jd.
-    if (cC != 0.0) out += cC * c_ * (Jd_.transpose() * n_) * (n_.transpose() * Jd_);
+    if (cC != 0.0) {
+      dl_.noalias() = n_.transpose() * Jd_;
+      out.noalias() += (cC * c_) * dl_.transpose() * dl_;
+    }
   }
 
   double potentialEnergy(const PairState& s) override {
@@ -77,6 +85,7 @@ class SpringDamper final : public ForceElement {
   double k_, c_, l0_;
   MatX Jd_, Jdv_, Jtmp_, Jvtmp_;
   VecX v_;
+  Eigen::RowVectorXd dl_, dldot_;  // dl/dq, dl_dot/dq
   Vec3 n_ = Vec3::UnitX(), ddot_ = Vec3::Zero();
   double l_ = 1.0, ldot_ = 0.0;
 };

@@ -14,7 +14,7 @@ class Torque final : public ForceElement {
   // Q_a = Jw^T T with T = value(t) axis (world).
   void addForces(double t, const PairState& s, RefVec Q) override {
     a_->angularJacobian(marker_, s.qa, Jw_);
-    Q.head(a_->size()) += Jw_.transpose() * (value_(t) * axis_);
+    Q.head(a_->size()).noalias() += Jw_.transpose() * (value_(t) * axis_);
   }
   void addJacobian(double t, const PairState& s, double cK, double, RefMat out) override {
     if (cK == 0.0) return;

@@ -139,8 +139,8 @@ void RigidBody::intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec 
   gamma[0] = -2 * pd.squaredNorm();
 }
 
-void RigidBody::addIntrinsicHessian(const CRefVec& lambda, RefMat H) const {
-  H.bottomRightCorner<4, 4>().diagonal().array() += 2 * lambda[0];
+void RigidBody::addIntrinsicHessian(const CRefVec& lambda, double c, RefMat H) const {
+  H.bottomRightCorner<4, 4>().diagonal().array() += 2 * c * lambda[0];
 }
 
 }  // namespace flexmbd

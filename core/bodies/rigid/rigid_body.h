@@ -49,7 +49,7 @@ class RigidBody final : public Body {
   int intrinsicRows() const override { return 1; }
   void intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec phi, RefMat Phi_q,
                             RefVec gamma) const override;
-  void addIntrinsicHessian(const CRefVec& lambda, RefMat H) const override;
+  void addIntrinsicHessian(const CRefVec& lambda, double c, RefMat H) const override;
 
   const RigidBodyData& data() const { return data_; }
 

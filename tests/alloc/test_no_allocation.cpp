@@ -1,0 +1,74 @@
+// House rule: no heap allocation inside a time step (sizes and patterns are fixed at compile
+// time). This binary is linked with -Wl,--wrap=malloc so that every malloc of the project's
+// code (Eigen included) is counted; the steps of a model with every joint and force type are
+// run after a warm-up and must allocate nothing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include "analysis/initial_conditions.h"
+#include "support/fixture.h"
+
+namespace {
+std::atomic<long> g_mallocs{0};
+}
+
+extern "C" void* __real_malloc(std::size_t n);
+extern "C" void* __wrap_malloc(std::size_t n) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __real_malloc(n);
+}
+
+namespace flexmbd {
+namespace {
+
+const char* kEverything = R"J({
+  "bodies": [
+    {"name": "a", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [1, 0, 0]},
+    {"name": "b", "type": "rigid", "mass": 1, "inertia": [0.1, 0.2, 0.15], "position": [2, 0, 0]},
+    {"name": "c", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 2, 0]},
+    {"name": "d", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 4, 0]},
+    {"name": "e", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 6, 0]},
+    {"name": "f", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 8, 0]}],
+  "joints": [
+    {"name": "j1", "type": "revolute", "axis": [0, 1, 0], "a": {"body": "a", "point": [-1, 0, 0]}, "b": {"body": "ground"}},
+    {"name": "j2", "type": "spherical", "a": {"body": "b", "point": [-0.5, 0, 0]}, "b": {"body": "a"}},
+    {"name": "j3", "type": "prismatic", "axis": [1, 0, 0], "a": {"body": "c"}, "b": {"body": "ground"}},
+    {"name": "j4", "type": "motion", "dof": "x", "value": "0.1*sin(t)", "a": {"body": "c"}, "b": {"body": "ground"}},
+    {"name": "j5", "type": "cylindrical", "axis": [0, 0, 1], "a": {"body": "d"}, "b": {"body": "ground"}},
+    {"name": "j6", "type": "revolute", "axis": [0, 0, 1], "a": {"body": "e"}, "b": {"body": "ground"}},
+    {"name": "j7", "type": "motion", "dof": "rz", "value": "2*t", "a": {"body": "e"}, "b": {"body": "ground"}},
+    {"name": "j8", "type": "fixed", "a": {"body": "f"}, "b": {"body": "e", "point": [0, 2, 0]}}],
+  "forces": [
+    {"name": "f1", "type": "point_force", "at": {"body": "b", "point": [0.5, 0, 0]}, "direction": [0, 0, 1], "value": "sin(3*t)"},
+    {"name": "f2", "type": "torque", "at": {"body": "d"}, "axis": [0, 0, 1], "value": "0.5"},
+    {"name": "f3", "type": "spring_damper", "a": {"body": "b"}, "b": {"body": "ground", "point": [2, 0, 1]},
+     "stiffness": 100, "damping": 1}],
+  "sensors": [{"name": "e", "type": "energy"}, {"name": "r", "type": "reaction", "joint": "j8"},
+              {"name": "p", "type": "position", "at": {"body": "b"}},
+              {"name": "v", "type": "velocity", "at": {"body": "b"}},
+              {"name": "c", "type": "constraint_violation"}]
+})J";
+
+class NoAllocation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(NoAllocation, StepsDoNotAllocate) {
+  auto sim = test::build(kEverything);
+  auto integrator = makeIntegrator(GetParam(), IntegratorOptions{});
+  State s;
+  consistentInitialConditions(sim->system(), s, "klu");
+  integrator->initialize(sim->system(), s);
+  for (int i = 0; i < 10; ++i) integrator->step(sim->system(), s, 1e-3);
+  const long before = g_mallocs.load();
+  for (int i = 0; i < 50; ++i) integrator->step(sim->system(), s, 1e-3);
+  EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 50 steps of " << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation, ::testing::Values("abm-pece", "hht"),
+                         [](const auto& info) {
+                           return std::string(info.param) == "hht" ? "hht" : "abm_pece";
+                         });
+
+}  // namespace
+}  // namespace flexmbd
