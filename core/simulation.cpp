@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "analysis/initial_conditions.h"
+#include "analysis/static_equilibrium.h"
 #include "model/compile.h"
 
 namespace flexmbd {
@@ -28,9 +29,6 @@ std::string at(double t) {
 std::unique_ptr<Simulation> Simulation::create(const spec::Model& model,
                                                std::vector<spec::Issue>& errors) {
   const size_t before = errors.size();
-  if (model.solver.analysis != "dynamic")
-    errors.push_back({"solver.analysis", "'" + model.solver.analysis +
-                                             "' analysis is not available yet (dynamic)"});
   try {
     makeIntegrator(model.solver.integrator, IntegratorOptions{});
   } catch (const std::invalid_argument& e) {
@@ -66,14 +64,45 @@ std::string Simulation::divergence(double energy) const {
 
 RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& progress,
                           const std::atomic<bool>* cancel) {
+  const double cpu0 = threadCpuSeconds();
+  RunResult r = model_.solver.analysis == "static" ? runStatic(onRow)
+                                                   : runDynamic(onRow, progress, cancel);
+  r.cpu_s = threadCpuSeconds() - cpu0;
+  return r;
+}
+
+RunResult Simulation::runStatic(const RowCallback& onRow) {
   RunResult r;
   const spec::Solver& so = model_.solver;
-  const double cpu0 = threadCpuSeconds();
-  auto finish = [&](RunResult& res) -> RunResult& {
-    res.cpu_s = threadCpuSeconds() - cpu0;
-    res.t = state_.t;
-    return res;
-  };
+  state_.t = 0.0;
+  std::vector<double> row(columns().size());
+  StaticOptions o;
+  o.load_steps = so.load_steps;
+  o.max_iterations = so.max_iterations;
+  o.tolerance = so.tolerance;
+  o.linear_solver = so.linear_solver;
+  try {
+    consistentInitialConditions(*system_, state_, so.linear_solver);
+    // One row per load step; the t column holds the load factor.
+    const StaticReport rep = solveStatic(*system_, state_, o, [&](double f) {
+      sensors_->sample(*system_, state_, row.data());
+      onRow(f, row);
+      r.t = f;
+      ++r.stats.steps;
+    });
+    r.stats.newton_iterations = rep.iterations;
+    r.stats.factorizations = rep.factorizations;
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.error = std::string("static analysis: ") + e.what();
+  }
+  return r;
+}
+
+RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallback& progress,
+                                 const std::atomic<bool>* cancel) {
+  RunResult r;
+  const spec::Solver& so = model_.solver;
   // Fixed step adjusted so that an integer number of steps ends at t_end.
   const long steps = std::max(1L, static_cast<long>(std::ceil(so.t_end / so.step - 1e-9)));
   const double h = so.t_end / steps;
@@ -104,7 +133,7 @@ RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& prog
   } catch (const std::exception& e) {
     r.status = "failed";
     r.error = at(0.0) + e.what();
-    return finish(r);
+    return r;
   }
   double kin, pot, strain;
   system_->energies(state_.t, state_.q, state_.v, kin, pot, strain);
@@ -140,7 +169,8 @@ RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& prog
     if (progress && k % 1000 == 0) progress(state_.t, k);
   }
   r.stats = integrator->stats();
-  return finish(r);
+  r.t = state_.t;
+  return r;
 }
 
 }  // namespace flexmbd

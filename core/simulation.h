@@ -41,13 +41,17 @@ class Simulation {
   MultibodySystem& system() { return *system_; }
   const State& state() const { return state_; }
 
-  // Runs the analysis. onRow gets the first row at t0 and one per output step; progress is
-  // called about every 1000 steps; cancel is polled every step.
+  // Runs the analysis. Dynamic: onRow gets the first row at t0 and one per output step;
+  // progress is called about every 1000 steps; cancel is polled every step. Static: one row
+  // per load step, t = the load factor.
   RunResult run(const RowCallback& onRow, const ProgressCallback& progress = {},
                 const std::atomic<bool>* cancel = nullptr);
 
  private:
   Simulation() = default;
+  RunResult runStatic(const RowCallback& onRow);
+  RunResult runDynamic(const RowCallback& onRow, const ProgressCallback& progress,
+                       const std::atomic<bool>* cancel);
   // Reason the state looks diverged, or "" (non-finite, constraint drift, energy blow-up).
   std::string divergence(double energy) const;
 

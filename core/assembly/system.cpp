@@ -104,8 +104,9 @@ void MultibodySystem::evaluate(double t, const VecX& q, const VecX& v) {
   v_ = v;
   // Generalized forces: bodies' own (gravity, inertia, elastic), then force elements.
   Q_.setZero();
+  const Vec3 g = load_factor_ * gravity_;
   for (auto& b : bodies_)
-    b->addForces(q.segment(b->offset(), b->size()), v.segment(b->offset(), b->size()), gravity_,
+    b->addForces(q.segment(b->offset(), b->size()), v.segment(b->offset(), b->size()), g,
                  Q_.segment(b->offset(), b->size()));
   for (size_t k = 0; k < forces_.size(); ++k) {
     ForceElement& f = *forces_[k];
@@ -113,6 +114,7 @@ void MultibodySystem::evaluate(double t, const VecX& q, const VecX& v) {
     VecX& local = force_Q_[k];
     local.setZero();
     f.addForces(t, pair(a, b, q, v), local);
+    if (f.isLoad()) local *= load_factor_;
     Q_.segment(a.offset(), a.size()) += local.head(a.size());
     Q_.segment(b.offset(), b.size()) += local.tail(b.size());
   }
@@ -184,8 +186,8 @@ void MultibodySystem::assembleKkt(const VecX& a, const VecX& lambda, const KktCo
     const int o = b.offset(), n = b.size(), nr = b.intrinsicRows();
     MatX& B = scratch_body_[i];
     B.setZero();
-    b.addIterationMatrix(q_.segment(o, n), v_.segment(o, n), a.segment(o, n), gravity_, c.cM,
-                         c.cK, c.cC, B);
+    b.addIterationMatrix(q_.segment(o, n), v_.segment(o, n), a.segment(o, n),
+                         load_factor_ * gravity_, c.cM, c.cK, c.cC, B);
     if (nr > 0) {
       // The intrinsic constraints' Hessian adds to the body block.
       if (c.cK != 0.0) b.addIntrinsicHessian(lambda.segment(body_row_[i], nr), c.cK, B);
@@ -213,7 +215,7 @@ void MultibodySystem::assembleKkt(const VecX& a, const VecX& lambda, const KktCo
     MatX& H = scratch_pair_[constraints_.size() + k];
     H.setZero();
     f.addJacobian(t_, pair(f.bodyA(), f.bodyB(), q_, v_), c.cK, c.cC, H);
-    P.add(force_block_[k], H);
+    P.add(force_block_[k], H, f.isLoad() ? load_factor_ : 1.0);
   }
 }
 
@@ -250,7 +252,7 @@ void MultibodySystem::energies(double, const VecX& q, const VecX& v, double& kin
   for (auto& b : bodies_) {
     const auto qb = q.segment(b->offset(), b->size());
     kinetic += b->kineticEnergy(qb, v.segment(b->offset(), b->size()));
-    potential += b->potentialEnergy(qb, gravity_);
+    potential += b->potentialEnergy(qb, load_factor_ * gravity_);
     strain += b->strainEnergy(qb);
   }
   for (auto& f : forces_) potential += f->potentialEnergy(pair(f->bodyA(), f->bodyB(), q, v));

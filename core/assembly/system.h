@@ -23,6 +23,9 @@ class MultibodySystem final : public Dae {
   void addConstraint(std::unique_ptr<Constraint> c) { constraints_.push_back(std::move(c)); }
   void addForce(std::unique_ptr<ForceElement> f) { forces_.push_back(std::move(f)); }
   void setGravity(const Vec3& g) { gravity_ = g; }
+  // Scales gravity and the applied loads (static analysis load stepping); 1 by default.
+  void setLoadFactor(double f) { load_factor_ = f; }
+  double loadFactor() const { return load_factor_; }
   // Assigns coordinate offsets and constraint rows, declares the sparse pattern.
   void finalize();
 
@@ -68,6 +71,7 @@ class MultibodySystem final : public Dae {
   std::vector<std::unique_ptr<Constraint>> constraints_;
   std::vector<std::unique_ptr<ForceElement>> forces_;
   Vec3 gravity_ = Vec3(0, 0, -9.81);
+  double load_factor_ = 1.0;
   int n_ = 0, m_ = 0;
 
   // Rows of Phi: joints first, then the bodies' intrinsic rows.

@@ -26,6 +26,9 @@ class ForceElement {
   virtual void addJacobian(double t, const PairState& s, double cK, double cC, RefMat out) = 0;
   // Potential energy stored in the element (J); 0 for applied loads.
   virtual double potentialEnergy(const PairState& s) { (void)s; return 0.0; }
+  // True for applied loads (scaled by the load factor of a static analysis), false for
+  // elements between bodies (springs).
+  virtual bool isLoad() const { return false; }
 
  protected:
   ForceElement(std::string name, Body* a, Body* b) : name_(std::move(name)), a_(a), b_(b) {}

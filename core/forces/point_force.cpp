@@ -18,6 +18,7 @@ class PointForce final : public ForceElement {
     Q.head(a_->size()).noalias() += J_.transpose() * (value_(t) * direction_);
   }
   // The point moves with the body while F stays fixed in world: -dQ/dq = -d(J^T F)/dq.
+  bool isLoad() const override { return true; }
   void addJacobian(double t, const PairState& s, double cK, double, RefMat out) override {
     if (cK == 0.0) return;
     const int n = a_->size();

@@ -16,6 +16,7 @@ class Torque final : public ForceElement {
     a_->angularJacobian(marker_, s.qa, Jw_);
     Q.head(a_->size()).noalias() += Jw_.transpose() * (value_(t) * axis_);
   }
+  bool isLoad() const override { return true; }
   void addJacobian(double t, const PairState& s, double cK, double, RefMat out) override {
     if (cK == 0.0) return;
     const int n = a_->size();

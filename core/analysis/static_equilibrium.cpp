@@ -1,0 +1,100 @@
+#include "analysis/static_equilibrium.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "linalg/kkt_solver.h"
+
+namespace flexmbd {
+
+namespace {
+
+// Largest diagonal magnitude of the top-left n x n block of the assembled KKT matrix.
+double maxDiagonal(const SparseMatrix& A, int n) {
+  double d = 0.0;
+  for (int j = 0; j < n; ++j) d = std::max(d, std::abs(A.coeff(j, j)));
+  return d;
+}
+
+struct Newton {
+  MultibodySystem& sys;
+  State& s;
+  const StaticOptions& o;
+  KktSolver& solver;
+  StaticReport& report;
+  VecX R, rhs, zero_a;
+
+  // Mass-proportional regularization: 1e-6 of the stiffness-to-mass ratio (1/s^2).
+  double regularization() {
+    const int n = sys.numCoordinates();
+    sys.evaluate(s.t, s.q, s.v);
+    sys.assembleKkt(zero_a, s.lambda, {0.0, 1.0, 0.0, 1.0});
+    const double k = maxDiagonal(sys.kkt(), n);
+    sys.assembleKkt(zero_a, s.lambda, {1.0, 0.0, 0.0, 1.0});
+    const double m = maxDiagonal(sys.kkt(), n);
+    return m > 0 ? std::max(1e-6 * k / m, 1e-9) : 0.0;
+  }
+
+  // Iterates at the current load factor; returns "" or why it failed.
+  std::string solveLoadStep() {
+    const int n = sys.numCoordinates(), m = sys.numConstraints();
+    const double mu = regularization();
+    const int limit = 10 * o.max_iterations;
+    for (int it = 0; it < limit; ++it) {
+      ++report.iterations;
+      sys.evaluate(s.t, s.q, s.v);
+      sys.constraintForces(s.lambda, R);
+      rhs.head(n) = -(R - sys.Q());
+      rhs.tail(m) = -sys.phi();
+      if (!rhs.allFinite()) return "the residual became non-finite";
+      sys.assembleKkt(zero_a, s.lambda, {mu, 1.0, 0.0, 1.0});
+      ++report.factorizations;
+      if (!solver.factorize(sys.kkt()))
+        return "singular tangent matrix (a free body or mechanism with no equilibrium?)";
+      solver.solve(rhs);
+      // Bounded step: at most 0.1 (1 + |q|) in any coordinate.
+      const double dq = rhs.head(n).lpNorm<Eigen::Infinity>();
+      const double bound = 0.1 * (1.0 + s.q.lpNorm<Eigen::Infinity>());
+      const double scale = dq > bound ? bound / dq : 1.0;
+      s.q += scale * rhs.head(n);
+      s.lambda += scale * rhs.tail(m);
+      const bool small =
+          (rhs.head(n).array().abs() <= o.tolerance * (1.0 + s.q.array().abs())).all();
+      if (scale == 1.0 && small) return "";
+    }
+    return "Newton did not converge in " + std::to_string(limit) +
+           " iterations (no equilibrium, or it lies too far from the start)";
+  }
+};
+
+}  // namespace
+
+StaticReport solveStatic(MultibodySystem& sys, State& s, const StaticOptions& o,
+                         const std::function<void(double)>& onStep) {
+  const int n = sys.numCoordinates(), m = sys.numConstraints();
+  StaticReport report;
+  auto solver = makeKktSolver(o.linear_solver);
+  solver->analyze(sys.kkt());
+  Newton newton{sys, s, o, *solver, report, VecX::Zero(n), VecX::Zero(n + m), VecX::Zero(n)};
+  s.v.setZero();
+  s.a.setZero();
+  for (int k = 1; k <= o.load_steps; ++k) {
+    const double f = static_cast<double>(k) / o.load_steps;
+    sys.setLoadFactor(f);
+    const std::string why = newton.solveLoadStep();
+    if (!why.empty()) {
+      sys.setLoadFactor(1.0);
+      std::ostringstream msg;
+      msg << "static equilibrium not found at load step " << k << " of " << o.load_steps
+          << " (load factor " << f << "): " << why;
+      throw std::runtime_error(msg.str());
+    }
+    onStep(f);
+  }
+  sys.setLoadFactor(1.0);
+  return report;
+}
+
+}  // namespace flexmbd
