@@ -10,9 +10,29 @@ std::vector<int> range(int start, int count) {
   for (int i = 0; i < count; ++i) r[i] = start + i;
   return r;
 }
+// Global indices of a body's local coordinates.
+std::vector<int> global(const Body& b, const std::vector<int>& local) {
+  std::vector<int> r(local.size());
+  for (size_t i = 0; i < local.size(); ++i) r[i] = b.offset() + local[i];
+  return r;
+}
 std::vector<int> concat(std::vector<int> a, const std::vector<int>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
+}
+// Adds a pair-local vector (a's marker coordinates, then b's) into a global one.
+void scatterAdd(const Body& a, const std::vector<int>& da, const Body& b,
+                const std::vector<int>& db, const VecX& local, VecX& out) {
+  const size_t na = da.size();
+  for (size_t i = 0; i < na; ++i) out[a.offset() + da[i]] += local[i];
+  for (size_t i = 0; i < db.size(); ++i) out[b.offset() + db[i]] += local[na + i];
+}
+// Gathers a pair-local vector from a global one.
+void gatherPair(const Body& a, const std::vector<int>& da, const Body& b,
+                const std::vector<int>& db, const VecX& x, VecX& local) {
+  const size_t na = da.size();
+  for (size_t i = 0; i < na; ++i) local[i] = x[a.offset() + da[i]];
+  for (size_t i = 0; i < db.size(); ++i) local[na + i] = x[b.offset() + db[i]];
 }
 }  // namespace
 
@@ -57,6 +77,7 @@ void MultibodySystem::finalize() {
     t.J = MatX::Zero(c->rows(), c->pairSize());
     terms_.push_back(std::move(t));
     scratch_pair_.push_back(MatX::Zero(c->pairSize(), c->pairSize()));
+    pair_vec_.push_back(VecX::Zero(c->pairSize()));
   }
   for (auto& f : forces_) {
     scratch_pair_.push_back(MatX::Zero(f->pairSize(), f->pairSize()));
@@ -64,7 +85,10 @@ void MultibodySystem::finalize() {
   }
   for (auto& b : bodies_) {
     intr_J_vals_.push_back(MatX::Zero(b->intrinsicRows(), b->size()));
-    scratch_body_.push_back(MatX::Zero(b->size(), b->size()));
+    std::vector<MatX> blocks;
+    for (const auto& idx : b->matrixBlocks())
+      blocks.push_back(MatX::Zero(idx.size(), idx.size()));
+    scratch_body_.push_back(std::move(blocks));
   }
 }
 
@@ -73,21 +97,24 @@ void MultibodySystem::declarePattern() {
   auto coords = [](const Body& b) { return range(b.offset(), b.size()); };
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = *bodies_[i];
-    body_block_.push_back(pattern_->addBlock(coords(b), coords(b)));
+    std::vector<int> ids;
+    for (const auto& idx : b.matrixBlocks())
+      ids.push_back(pattern_->addBlock(global(b, idx), global(b, idx)));
+    body_blocks_.push_back(std::move(ids));
     const auto rows = range(n_ + body_row_[i], b.intrinsicRows());
     intr_J_.push_back(pattern_->addBlock(rows, coords(b)));
     intr_JT_.push_back(pattern_->addBlock(coords(b), rows));
   }
   for (size_t j = 0; j < constraints_.size(); ++j) {
     const Constraint& c = *constraints_[j];
-    const auto cols = concat(coords(c.bodyA()), coords(c.bodyB()));
+    const auto cols = concat(global(c.bodyA(), c.depsA()), global(c.bodyB(), c.depsB()));
     const auto rows = range(n_ + joint_row_[j], c.rows());
     joint_J_.push_back(pattern_->addBlock(rows, cols));
     joint_JT_.push_back(pattern_->addBlock(cols, rows));
     joint_H_.push_back(pattern_->addBlock(cols, cols));
   }
   for (auto& f : forces_) {
-    const auto cols = concat(coords(f->bodyA()), coords(f->bodyB()));
+    const auto cols = concat(global(f->bodyA(), f->depsA()), global(f->bodyB(), f->depsB()));
     force_block_.push_back(pattern_->addBlock(cols, cols));
   }
   pattern_->finalize();
@@ -115,8 +142,7 @@ void MultibodySystem::evaluate(double t, const VecX& q, const VecX& v) {
     local.setZero();
     f.addForces(t, pair(a, b, q, v), local);
     if (f.isLoad()) local *= load_factor_;
-    Q_.segment(a.offset(), a.size()) += local.head(a.size());
-    Q_.segment(b.offset(), b.size()) += local.tail(b.size());
+    scatterAdd(a, f.depsA(), b, f.depsB(), local, Q_);
   }
   // Constraints: joints, then intrinsic rows.
   for (size_t j = 0; j < constraints_.size(); ++j) {
@@ -147,10 +173,8 @@ void MultibodySystem::massTimes(const VecX& a, VecX& out) {
 void MultibodySystem::constraintJacobianTimes(const VecX& v, VecX& out) {
   for (size_t j = 0; j < constraints_.size(); ++j) {
     const Constraint& c = *constraints_[j];
-    const Body &a = c.bodyA(), &b = c.bodyB();
-    out.segment(joint_row_[j], c.rows()) =
-        terms_[j].J.leftCols(a.size()) * v.segment(a.offset(), a.size()) +
-        terms_[j].J.rightCols(b.size()) * v.segment(b.offset(), b.size());
+    gatherPair(c.bodyA(), c.depsA(), c.bodyB(), c.depsB(), v, pair_vec_[j]);
+    out.segment(joint_row_[j], c.rows()).noalias() = terms_[j].J * pair_vec_[j];
   }
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = *bodies_[i];
@@ -164,10 +188,8 @@ void MultibodySystem::constraintForces(const VecX& lambda, VecX& out) {
   out.setZero();
   for (size_t j = 0; j < constraints_.size(); ++j) {
     const Constraint& c = *constraints_[j];
-    const Body &a = c.bodyA(), &b = c.bodyB();
-    const auto l = lambda.segment(joint_row_[j], c.rows());
-    out.segment(a.offset(), a.size()) += terms_[j].J.leftCols(a.size()).transpose() * l;
-    out.segment(b.offset(), b.size()) += terms_[j].J.rightCols(b.size()).transpose() * l;
+    pair_vec_[j].noalias() = terms_[j].J.transpose() * lambda.segment(joint_row_[j], c.rows());
+    scatterAdd(c.bodyA(), c.depsA(), c.bodyB(), c.depsB(), pair_vec_[j], out);
   }
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = *bodies_[i];
@@ -184,8 +206,8 @@ void MultibodySystem::assembleKkt(const VecX& a, const VecX& lambda, const KktCo
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const Body& b = *bodies_[i];
     const int o = b.offset(), n = b.size(), nr = b.intrinsicRows();
-    MatX& B = scratch_body_[i];
-    B.setZero();
+    std::vector<MatX>& B = scratch_body_[i];
+    for (MatX& blk : B) blk.setZero();
     b.addIterationMatrix(q_.segment(o, n), v_.segment(o, n), a.segment(o, n),
                          load_factor_ * gravity_, c.cM, c.cK, c.cC, B);
     if (nr > 0) {
@@ -194,7 +216,7 @@ void MultibodySystem::assembleKkt(const VecX& a, const VecX& lambda, const KktCo
       P.add(intr_J_[i], intr_J_vals_[i]);
       P.addTransposed(intr_JT_[i], intr_J_vals_[i], c.cL);
     }
-    P.add(body_block_[i], B);
+    for (size_t k = 0; k < B.size(); ++k) P.add(body_blocks_[i][k], B[k]);
   }
   // Joints: Phi_q, cL Phi_q^T and cK d(Phi_q^T lambda)/dq.
   for (size_t j = 0; j < constraints_.size(); ++j) {
@@ -240,10 +262,11 @@ void MultibodySystem::initialState(VecX& q, VecX& v) const {
 void MultibodySystem::jointForce(size_t j, bool on_a, const VecX& lambda, VecX& out) const {
   const Constraint& c = *constraints_[j];
   const auto l = lambda.segment(joint_row_[j], c.rows());
+  const int na = static_cast<int>(c.depsA().size()), nb = static_cast<int>(c.depsB().size());
   if (on_a)
-    out = -terms_[j].J.leftCols(c.bodyA().size()).transpose() * l;
+    out = -terms_[j].J.leftCols(na).transpose() * l;
   else
-    out = -terms_[j].J.rightCols(c.bodyB().size()).transpose() * l;
+    out = -terms_[j].J.rightCols(nb).transpose() * l;
 }
 
 void MultibodySystem::energies(double, const VecX& q, const VecX& v, double& kinetic,

@@ -56,8 +56,8 @@ class MultibodySystem final : public Dae {
   std::string rowOwner(int r) const;
 
   void initialState(VecX& q, VecX& v) const;
-  // Generalized force of joint j's multipliers on its body a (on_a) or b: -Phi_q^T lambda_j,
-  // from the last evaluate().
+  // Generalized force of joint j's multipliers on its body a (on_a) or b, over that body's
+  // marker coordinates: -Phi_q^T lambda_j, from the last evaluate().
   void jointForce(size_t j, bool on_a, const VecX& lambda, VecX& out) const;
   // Energies at (q, v) (J): kinetic, gravitational + spring potential, strain.
   void energies(double t, const VecX& q, const VecX& v, double& kinetic, double& potential,
@@ -79,15 +79,16 @@ class MultibodySystem final : public Dae {
   // Pattern blocks: body (n_b x n_b), joint Phi_q (rows x n_ab) and transpose, joint Hessian
   // (n_ab x n_ab), intrinsic Phi_q and transpose, force Jacobian (n_ab x n_ab).
   std::unique_ptr<SparsePattern> pattern_;
-  std::vector<int> body_block_, joint_J_, joint_JT_, joint_H_, intr_J_, intr_JT_, force_block_;
+  std::vector<std::vector<int>> body_blocks_;  // per body: its matrixBlocks()
+  std::vector<int> joint_J_, joint_JT_, joint_H_, intr_J_, intr_JT_, force_block_;
 
   // Evaluation point and results.
   double t_ = 0.0;
   VecX q_, v_, Q_, phi_, phi_t_, gamma_, scale_;
   std::vector<ConstraintTerms> terms_;
   std::vector<MatX> intr_J_vals_, scratch_pair_;
-  std::vector<MatX> scratch_body_;
-  std::vector<VecX> force_Q_;
+  std::vector<std::vector<MatX>> scratch_body_;
+  std::vector<VecX> force_Q_, pair_vec_;
 };
 
 }  // namespace flexmbd

@@ -47,20 +47,25 @@ class Body {
 
   // Adds a marker and returns its id. Throws std::invalid_argument if it cannot lie on the body.
   virtual int addMarker(const MarkerSpec& m) = 0;
+  // The body's coordinates (local indices into its q) a marker's kinematics depend on: the
+  // columns of every marker Jacobian below, in this order (n_m of them).
+  virtual const std::vector<int>& markerCoordinates(int marker) const = 0;
 
-  // Value x (world) of a marker quantity, its Jacobian J = dx/dq (3 x size) and
-  // Jv = d(J(q) v)/dq (3 x size), so that x_ddot = J a + Jv v.
+  // All kinematics take the body's whole q and v (segments of the system's).
+  // Value x (world) of a marker quantity, its Jacobian J = dx/dq (3 x n_m) and
+  // Jv = d(J(q) v)/dq (3 x n_m), so that x_ddot = J a + Jv v.
   virtual void kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec& v,
                           Vec3& x, RefMat J, RefMat Jv) const = 0;
-  // Adds d(J(q)^T f)/dq (size x size) to H for a fixed world vector f.
+  // Adds d(J(q)^T f)/dq (n_m x n_m) to H for a fixed world vector f.
   virtual void addKinematicsHessian(Quantity what, int marker, const CRefVec& q, const Vec3& f,
                                     RefMat H) const = 0;
-  // Angular velocity Jacobian of the marker frame: omega_W = Jw v (3 x size).
+  // Angular velocity Jacobian of the marker frame: omega_W = Jw v (3 x n_m).
   virtual void angularJacobian(int marker, const CRefVec& q, RefMat Jw) const = 0;
-  // Adds d(Jw(q)^T T)/dq (size x size) to H for a fixed world torque T.
+  // Adds d(Jw(q)^T T)/dq (n_m x n_m) to H for a fixed world torque T.
   virtual void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const = 0;
   // Force F and torque T (world) at a marker that together produce the generalized force Q
-  // on this body (used for joint reactions). Returns false if the body cannot say.
+  // (n_m, on the marker's coordinates) on this body (used for joint reactions). Returns false
+  // if the body cannot say.
   virtual bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const {
     (void)marker, (void)q, (void)Q, (void)F, (void)T;
     return false;
@@ -70,10 +75,14 @@ class Body {
   virtual void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const = 0;
   // Adds M(q) a.
   virtual void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const = 0;
-  // Adds cM M + cK d(M a - Q)/dq + cC d(-Q)/dv (size x size) at (q, v, a) to out.
+  // The dense blocks (lists of local coordinates) that hold the body's own matrices: one
+  // block of all coordinates by default, one per element for a finite-element body.
+  virtual std::vector<std::vector<int>> matrixBlocks() const;
+  // Adds cM M + cK d(M a - Q)/dq + cC d(-Q)/dv at (q, v, a) into the blocks (one dense
+  // matrix per matrixBlocks() entry, sized and zeroed by the caller).
   virtual void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a,
                                   const Vec3& g, double cM, double cK, double cC,
-                                  RefMat out) const = 0;
+                                  std::vector<MatX>& blocks) const = 0;
 
   // Energies (J): kinetic, gravitational potential, strain.
   virtual double kineticEnergy(const CRefVec& q, const CRefVec& v) const = 0;
@@ -87,14 +96,16 @@ class Body {
   }
 
   // Number of intrinsic constraints (e.g. Euler parameter normalization) and their terms:
-  // Phi (rows), Phi_q (rows x size), gamma (rows) and adds c d(Phi_q^T lambda)/dq to H.
+  // Phi (rows), Phi_q (rows x size), gamma (rows) and adds c d(Phi_q^T lambda)/dq into the
+  // matrix blocks.
   virtual int intrinsicRows() const { return 0; }
   virtual void intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec phi, RefMat Phi_q,
                                     RefVec gamma) const {
     (void)q, (void)v, (void)phi, (void)Phi_q, (void)gamma;
   }
-  virtual void addIntrinsicHessian(const CRefVec& lambda, double c, RefMat H) const {
-    (void)lambda, (void)c, (void)H;
+  virtual void addIntrinsicHessian(const CRefVec& lambda, double c,
+                                   std::vector<MatX>& blocks) const {
+    (void)lambda, (void)c, (void)blocks;
   }
 
  protected:
@@ -104,5 +115,20 @@ class Body {
   std::string name_;
   int offset_ = 0;
 };
+
+// out[i] = v[index[i]] (out sized by the caller).
+inline void gather(const CRefVec& v, const std::vector<int>& index, RefVec out) {
+  for (size_t i = 0; i < index.size(); ++i) out[i] = v[index[i]];
+}
+
+inline std::vector<int> allCoordinates(int n) {
+  std::vector<int> r(n);
+  for (int i = 0; i < n; ++i) r[i] = i;
+  return r;
+}
+
+inline std::vector<std::vector<int>> Body::matrixBlocks() const {
+  return {allCoordinates(size())};
+}
 
 }  // namespace flexmbd

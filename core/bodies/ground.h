@@ -18,6 +18,7 @@ class Ground final : public Body {
     markers_.push_back(m);
     return static_cast<int>(markers_.size()) - 1;
   }
+  const std::vector<int>& markerCoordinates(int) const override { return none_; }
   void kinematics(Quantity what, int marker, const CRefVec&, const CRefVec&, Vec3& x, RefMat,
                   RefMat) const override {
     const MarkerSpec& m = markers_[marker];
@@ -28,13 +29,15 @@ class Ground final : public Body {
   void addAngularHessian(int, const CRefVec&, const Vec3&, RefMat) const override {}
   void addForces(const CRefVec&, const CRefVec&, const Vec3&, RefVec) const override {}
   void addMassTimes(const CRefVec&, const CRefVec&, RefVec) const override {}
+  std::vector<std::vector<int>> matrixBlocks() const override { return {}; }
   void addIterationMatrix(const CRefVec&, const CRefVec&, const CRefVec&, const Vec3&, double,
-                          double, double, RefMat) const override {}
+                          double, double, std::vector<MatX>&) const override {}
   double kineticEnergy(const CRefVec&, const CRefVec&) const override { return 0.0; }
   double potentialEnergy(const CRefVec&, const Vec3&) const override { return 0.0; }
 
  private:
   std::vector<MarkerSpec> markers_;
+  std::vector<int> none_;
 };
 
 }  // namespace flexmbd

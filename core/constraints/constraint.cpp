@@ -34,9 +34,9 @@ Constraint::Constraint(std::string name, std::string type, Body* a, int marker_a
 
 // Values and Jacobians of both markers' positions and axes, over [q_a, q_b].
 void Constraint::evalKinematics(const PairState& s) {
-  const int na = a_->size(), nb = b_->size();
-  v_ab_.head(na) = s.va;
-  v_ab_.tail(nb) = s.vb;
+  const int na = static_cast<int>(depsA().size()), nb = static_cast<int>(depsB().size());
+  gather(s.va, depsA(), v_ab_.head(na));
+  gather(s.vb, depsB(), v_ab_.tail(nb));
   for (int side = 0; side < 2; ++side) {
     const bool on_a = side == 0;
     Body& body = on_a ? *a_ : *b_;
@@ -128,7 +128,7 @@ Vec3 Constraint::drivenAxis(double c, double sn) {
 
 void Constraint::addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f,
                                 RefMat H) {
-  const int na = a_->size(), nb = b_->size();
+  const int na = static_cast<int>(depsA().size()), nb = static_cast<int>(depsB().size());
   if (on_a)
     a_->addKinematicsHessian(q, ma_, s.qa, f, H.topLeftCorner(na, na));
   else

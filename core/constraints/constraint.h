@@ -17,12 +17,14 @@
 
 namespace flexmbd {
 
-// Coordinates and velocities of the two bodies of a constraint or force element.
+// Coordinates and velocities of the two bodies of a constraint or force element (each body's
+// whole q and v).
 struct PairState {
   CRefVec qa, qb, va, vb;
 };
 
-// Terms of a constraint at one (t, q, v); J is rows x (size_a + size_b).
+// Terms of a constraint at one (t, q, v); J is rows x pairSize(): the columns are the marker
+// coordinates of a, then those of b.
 struct ConstraintTerms {
   VecX phi, phi_t, gamma;
   MatX J;
@@ -50,7 +52,10 @@ class Constraint final {
   int markerA() const { return ma_; }
   int markerB() const { return mb_; }
   int rows() const { return rows_count_; }
-  int pairSize() const { return a_->size() + b_->size(); }
+  // Local coordinates of a and b the equations depend on (the markers'), and their count.
+  const std::vector<int>& depsA() const { return a_->markerCoordinates(ma_); }
+  const std::vector<int>& depsB() const { return b_->markerCoordinates(mb_); }
+  int pairSize() const { return static_cast<int>(depsA().size() + depsB().size()); }
 
   // Fills out (sized by the caller: rows, rows x pairSize).
   void evaluate(double t, const PairState& s, ConstraintTerms& out);

@@ -18,7 +18,11 @@ class ForceElement {
   const std::string& name() const { return name_; }
   Body& bodyA() const { return *a_; }
   Body& bodyB() const { return *b_; }
-  int pairSize() const { return a_->size() + b_->size(); }
+  // Local coordinates of a and b the element depends on (its markers'); Q and the Jacobians
+  // below are over them, a's first.
+  const std::vector<int>& depsA() const { return a_->markerCoordinates(ma_); }
+  const std::vector<int>& depsB() const { return mb_ < 0 ? none_ : b_->markerCoordinates(mb_); }
+  int pairSize() const { return static_cast<int>(depsA().size() + depsB().size()); }
 
   // Adds the generalized force (pairSize) at time t (s).
   virtual void addForces(double t, const PairState& s, RefVec Q) = 0;
@@ -31,10 +35,16 @@ class ForceElement {
   virtual bool isLoad() const { return false; }
 
  protected:
-  ForceElement(std::string name, Body* a, Body* b) : name_(std::move(name)), a_(a), b_(b) {}
+  // mb < 0: b (the ground) takes no part.
+  ForceElement(std::string name, Body* a, int ma, Body* b, int mb)
+      : name_(std::move(name)), a_(a), b_(b), ma_(ma), mb_(mb) {}
+  int sizeA() const { return static_cast<int>(depsA().size()); }
+  int sizeB() const { return static_cast<int>(depsB().size()); }
   std::string name_;
   Body* a_;
   Body* b_;
+  int ma_, mb_;
+  std::vector<int> none_;
 };
 
 // A force of magnitude value(t) along a fixed world direction at a marker of a.

@@ -10,7 +10,7 @@ class SpringDamper final : public ForceElement {
  public:
   SpringDamper(const std::string& name, Body* a, int marker_a, Body* b, int marker_b, double k,
                double c, double l0)
-      : ForceElement(name, a, b), ma_(marker_a), mb_(marker_b), k_(k), c_(c), l0_(l0) {
+      : ForceElement(name, a, marker_a, b, marker_b), k_(k), c_(c), l0_(l0) {
     const int n = pairSize();
     Jd_ = MatX::Zero(3, n);
     Jdv_ = MatX::Zero(3, n);
@@ -59,15 +59,15 @@ class SpringDamper final : public ForceElement {
 
   // d = p_a - p_b and its Jacobians over [q_a, q_b].
   void evaluate(const PairState& s) {
-    const int na = a_->size(), nb = b_->size();
+    const int na = sizeA(), nb = sizeB();
     Vec3 pa, pb;
     a_->kinematics(Quantity::Position, ma_, s.qa, s.va, pa, Jd_.leftCols(na), Jdv_.leftCols(na));
     b_->kinematics(Quantity::Position, mb_, s.qb, s.vb, pb, Jtmp_.rightCols(nb),
                    Jvtmp_.rightCols(nb));
     Jd_.rightCols(nb) = -Jtmp_.rightCols(nb);
     Jdv_.rightCols(nb) = -Jvtmp_.rightCols(nb);
-    v_.head(na) = s.va;
-    v_.tail(nb) = s.vb;
+    gather(s.va, depsA(), v_.head(na));
+    gather(s.vb, depsB(), v_.tail(nb));
     const Vec3 d = pa - pb;
     l_ = std::max(d.norm(), 1e-12);
     n_ = d / l_;
@@ -76,12 +76,11 @@ class SpringDamper final : public ForceElement {
   }
 
   void addPairHessian(const PairState& s, const Vec3& f, RefMat out) {
-    const int na = a_->size(), nb = b_->size();
+    const int na = sizeA(), nb = sizeB();
     a_->addKinematicsHessian(Quantity::Position, ma_, s.qa, f, out.topLeftCorner(na, na));
     b_->addKinematicsHessian(Quantity::Position, mb_, s.qb, -f, out.bottomRightCorner(nb, nb));
   }
 
-  int ma_, mb_;
   double k_, c_, l0_;
   MatX Jd_, Jdv_, Jtmp_, Jvtmp_;
   VecX v_;

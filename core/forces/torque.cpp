@@ -8,18 +8,18 @@ class Torque final : public ForceElement {
  public:
   Torque(const std::string& name, Body* a, int marker, const Vec3& axis, const std::string& value,
          Body* ground)
-      : ForceElement(name, a, ground), marker_(marker), axis_(axis.normalized()), value_(value),
-        Jw_(3, a->size()) {}
+      : ForceElement(name, a, marker, ground, -1), marker_(marker), axis_(axis.normalized()),
+        value_(value), Jw_(3, sizeA()) {}
 
   // Q_a = Jw^T T with T = value(t) axis (world).
   void addForces(double t, const PairState& s, RefVec Q) override {
     a_->angularJacobian(marker_, s.qa, Jw_);
-    Q.head(a_->size()).noalias() += Jw_.transpose() * (value_(t) * axis_);
+    Q.head(sizeA()).noalias() += Jw_.transpose() * (value_(t) * axis_);
   }
   bool isLoad() const override { return true; }
   void addJacobian(double t, const PairState& s, double cK, double, RefMat out) override {
     if (cK == 0.0) return;
-    const int n = a_->size();
+    const int n = sizeA();
     a_->addAngularHessian(marker_, s.qa, -cK * value_(t) * axis_, out.topLeftCorner(n, n));
   }
 

@@ -73,11 +73,15 @@ void SensorSet::full(MultibodySystem& sys, const State& s, const Item& it, doubl
     case T::Position:
     case T::Velocity: {
       const Body& b = *it.body;
-      J_.resize(3, b.size());
-      Jv_.resize(3, b.size());
+      const std::vector<int>& deps = b.markerCoordinates(it.marker);
+      const int nm = static_cast<int>(deps.size());
+      if (J_.cols() != nm) J_.resize(3, nm), Jv_.resize(3, nm), vm_.resize(nm);
       Vec3 x;
       b.kinematics(Quantity::Position, it.marker, seg(s.q, b), seg(s.v, b), x, J_, Jv_);
-      if (it.type == T::Velocity) x = J_ * seg(s.v, b);
+      if (it.type == T::Velocity) {
+        gather(seg(s.v, b), deps, vm_);
+        x = J_ * vm_;
+      }
       std::copy(x.data(), x.data() + 3, out);
       break;
     }

@@ -33,7 +33,7 @@ class SensorSet {
   std::vector<Item> items_;
   std::vector<std::string> columns_;
   MatX J_, Jv_;
-  VecX cv_, Qa_;
+  VecX cv_, Qa_, vm_;
 };
 
 }  // namespace flexmbd

@@ -91,7 +91,8 @@ void RigidBody::addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) con
 
 void RigidBody::addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a,
                                    const Vec3&, double cM, double cK, double cC,
-                                   RefMat out) const {
+                                   std::vector<MatX>& blocks) const {
+  MatX& out = blocks[0];
   const Vec4 p = quat(q);
   const Vec4 pd = v.segment<4>(3);
   const Vec4 pdd = a.segment<4>(3);
@@ -139,8 +140,9 @@ void RigidBody::intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec 
   gamma[0] = -2 * pd.squaredNorm();
 }
 
-void RigidBody::addIntrinsicHessian(const CRefVec& lambda, double c, RefMat H) const {
-  H.bottomRightCorner<4, 4>().diagonal().array() += 2 * c * lambda[0];
+void RigidBody::addIntrinsicHessian(const CRefVec& lambda, double c,
+                                    std::vector<MatX>& blocks) const {
+  blocks[0].bottomRightCorner<4, 4>().diagonal().array() += 2 * c * lambda[0];
 }
 
 }  // namespace flexmbd

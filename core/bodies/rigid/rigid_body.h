@@ -28,6 +28,7 @@ class RigidBody final : public Body {
   std::string formulation() const override { return formulation_; }
   void initialState(RefVec q, RefVec v) const override;
   int addMarker(const MarkerSpec& m) override;
+  const std::vector<int>& markerCoordinates(int) const override { return all_; }
 
   void kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec& v, Vec3& x,
                   RefMat J, RefMat Jv) const override;
@@ -40,7 +41,8 @@ class RigidBody final : public Body {
   void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
   void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const override;
   void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
-                          double cM, double cK, double cC, RefMat out) const override;
+                          double cM, double cK, double cC,
+                          std::vector<MatX>& blocks) const override;
 
   double kineticEnergy(const CRefVec& q, const CRefVec& v) const override;
   double potentialEnergy(const CRefVec& q, const Vec3& g) const override;
@@ -49,7 +51,8 @@ class RigidBody final : public Body {
   int intrinsicRows() const override { return 1; }
   void intrinsicConstraints(const CRefVec& q, const CRefVec& v, RefVec phi, RefMat Phi_q,
                             RefVec gamma) const override;
-  void addIntrinsicHessian(const CRefVec& lambda, double c, RefMat H) const override;
+  void addIntrinsicHessian(const CRefVec& lambda, double c,
+                           std::vector<MatX>& blocks) const override;
 
   const RigidBodyData& data() const { return data_; }
 
@@ -61,6 +64,7 @@ class RigidBody final : public Body {
   std::string formulation_;
   std::vector<Vec3> s_B_;  // marker points, body axes from the CM
   std::vector<Mat3> R_B_;  // marker frames, body axes
+  std::vector<int> all_ = allCoordinates(7);
 };
 
 }  // namespace flexmbd
