@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,21 +27,35 @@ struct Newton {
   StaticReport& report;
   VecX R, rhs, zero_a;
 
-  // Mass-proportional regularization: 1e-6 of the stiffness-to-mass ratio (1/s^2).
-  double regularization() {
+  // Smallest regularization tried: 1e-8 of the largest stiffness-to-mass diagonal ratio.
+  double regularizationFloor() {
     const int n = sys.numCoordinates();
     sys.evaluate(s.t, s.q, s.v);
     sys.assembleKkt(zero_a, s.lambda, {0.0, 1.0, 0.0, 1.0});
     const double k = maxDiagonal(sys.kkt(), n);
     sys.assembleKkt(zero_a, s.lambda, {1.0, 0.0, 0.0, 1.0});
     const double m = maxDiagonal(sys.kkt(), n);
-    return m > 0 ? std::max(1e-6 * k / m, 1e-9) : 0.0;
+    return m > 0 ? 1e-8 * std::max(k, 1.0) / m : 0.0;
   }
 
-  // Iterates at the current load factor; returns "" or why it failed.
+  // Assembles and factors [K + mu M, Phi_q^T; Phi_q, 0], raising mu while it is singular.
+  bool factor(double& mu, double floor) {
+    for (int attempt = 0; attempt < 12; ++attempt) {
+      sys.assembleKkt(zero_a, s.lambda, {mu, 1.0, 0.0, 1.0});
+      ++report.factorizations;
+      if (solver.factorize(sys.kkt())) return true;
+      mu = mu == 0.0 ? floor : 100 * mu;
+    }
+    return false;
+  }
+
+  // Iterates at the current load factor; returns "" or why it failed. Plain Newton (mu = 0)
+  // while the residual falls; where the tangent is singular or the residual grows, mu M is
+  // added (Levenberg-Marquardt-like, in the mass metric) and the step is bounded.
   std::string solveLoadStep() {
     const int n = sys.numCoordinates(), m = sys.numConstraints();
-    const double mu = regularization();
+    const double floor = regularizationFloor();
+    double mu = 0.0, last = std::numeric_limits<double>::infinity();
     const int limit = 10 * o.max_iterations;
     for (int it = 0; it < limit; ++it) {
       ++report.iterations;
@@ -49,9 +64,10 @@ struct Newton {
       rhs.head(n) = -(R - sys.Q());
       rhs.tail(m) = -sys.phi();
       if (!rhs.allFinite()) return "the residual became non-finite";
-      sys.assembleKkt(zero_a, s.lambda, {mu, 1.0, 0.0, 1.0});
-      ++report.factorizations;
-      if (!solver.factorize(sys.kkt()))
+      const double res = rhs.norm();
+      mu = res > last ? std::max(10 * mu, floor) : (mu < 10 * floor ? 0.0 : 0.1 * mu);
+      last = res;
+      if (!factor(mu, floor))
         return "singular tangent matrix (a free body or mechanism with no equilibrium?)";
       solver.solve(rhs);
       // Bounded step: at most 0.1 (1 + |q|) in any coordinate.
@@ -62,7 +78,7 @@ struct Newton {
       s.lambda += scale * rhs.tail(m);
       const bool small =
           (rhs.head(n).array().abs() <= o.tolerance * (1.0 + s.q.array().abs())).all();
-      if (scale == 1.0 && small) return "";
+      if (scale == 1.0 && mu == 0.0 && small) return "";
     }
     return "Newton did not converge in " + std::to_string(limit) +
            " iterations (no equilibrium, or it lies too far from the start)";

@@ -2,9 +2,10 @@
 // Newton on  Phi_q^T lambda - Q(q) = 0,  Phi(q) = 0  with the load factor raised in equal
 // steps to 1 (gravity and applied loads scaled; springs and elastic forces are not loads).
 // The Newton matrix is the Dae's KKT matrix with cK = 1 (tangent stiffness, including the
-// constraint forces' geometric stiffness) plus a small multiple of M, which keeps it regular
-// where the tangent stiffness vanishes (a pendulum released horizontal) and, with a bound on
-// the step length, turns the first iterations into a damped descent towards equilibrium.
+// constraint forces' geometric stiffness). Where it is singular (a pendulum released
+// horizontal has no tension yet) or the residual grows, a multiple of M is added and the step
+// is bounded, which turns those iterations into a damped descent towards equilibrium; plain
+// Newton resumes as the residual falls.
 #pragma once
 
 #include <functional>

@@ -41,6 +41,9 @@ class Body {
 
   virtual int size() const = 0;
   virtual std::string formulation() const = 0;
+  // How many marker frame axes the body defines: 3 (a full frame), or 1 (AxisX only: the
+  // tangent of a cable).
+  virtual int frameAxes() const { return 3; }
 
   // Initial coordinates and velocities of this body (segments of q, v).
   virtual void initialState(RefVec q, RefVec v) const = 0;

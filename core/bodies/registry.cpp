@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "bodies/ancf/ancf_cable.h"
 #include "bodies/rigid/rigid_body.h"
 #include "math/euler.h"
 
@@ -98,6 +99,24 @@ std::unique_ptr<Body> makeRigidContinuum(const spec::Body& b) {
   return std::make_unique<RigidBody>(b.name, d, "rigid");
 }
 
+// A beam as a gradient-deficient ANCF cable (bending stiffness E Iy: about the width axis).
+std::unique_ptr<Body> makeCable(const spec::Body& b) {
+  double A, Iy, Iz;
+  sectionProperties(b.section, A, Iy, Iz);
+  CableData d;
+  d.from = vec(b.from);
+  d.to = vec(b.to);
+  d.elements = b.formulation.elements;
+  d.rhoA = b.material.density * A;
+  d.EA = b.material.youngs_modulus * A;
+  d.EI = b.material.youngs_modulus * Iy;
+  d.alpha = b.material.damping.mass_proportional;
+  d.beta = b.material.damping.stiffness_proportional;
+  d.v0 = vec(b.velocity);
+  d.omega0 = vec(b.angular_velocity);
+  return std::make_unique<AncfCable>(b.name, d);
+}
+
 }  // namespace
 
 Mat3 referenceFrame(const spec::Body& b) {
@@ -118,8 +137,10 @@ Mat3 referenceFrame(const spec::Body& b) {
 std::unique_ptr<Body> makeBody(const spec::Body& b, std::vector<spec::Issue>& errors) {
   if (b.type == spec::BodyType::Rigid) return makeRigid(b, errors);
   if (b.formulation.type == "rigid") return makeRigidContinuum(b);
+  if (b.type == spec::BodyType::Beam && b.formulation.type == "ancf-cable") return makeCable(b);
   errors.push_back({b.path + ".formulation.type",
-                    "formulation '" + b.formulation.type + "' is not available yet (rigid only)"});
+                    "formulation '" + b.formulation.type +
+                        "' is not available yet (rigid, ancf-cable)"});
   return nullptr;
 }
 

@@ -35,10 +35,37 @@ ConstraintRow dot2(Quantity on_b, double c0 = 0.0) {
   return r;
 }
 
+// Throws when a row needs a frame axis that its body does not define.
+void checkAxes(const std::string& type, const std::vector<ConstraintRow>& rows, const Body& a,
+               const Body& b) {
+  auto has = [](const Body& body, Quantity q) {
+    return q == Quantity::Position || q == Quantity::AxisX || body.frameAxes() == 3;
+  };
+  for (const auto& r : rows) {
+    bool ok = true;
+    if (r.kind == RowKind::Dot1) ok = has(a, r.axis_a) && has(b, r.axis_b);
+    if (r.kind == RowKind::Dot2) ok = has(b, r.axis_b);
+    if (r.kind == RowKind::Angle) ok = has(b, Quantity::AxisY);
+    if (r.kind == RowKind::Dot1 && a.frameAxes() == 1 && b.frameAxes() == 1) ok = false;
+    if (!ok)
+      throw std::invalid_argument(
+          "a " + type + " joint needs a body frame on '" +
+          (a.frameAxes() == 1 ? a.name() : b.name()) + "', and an " +
+          (a.frameAxes() == 1 ? a.formulation() : b.formulation()) +
+          " point has only its tangent (use spherical, or fixed to a body with a frame)");
+  }
+}
+
 }  // namespace
 
-Mat3 jointFrame(const spec::Joint& joint) {
+Mat3 jointFrame(const spec::Joint& joint, const Vec3* tangent) {
   using spec::JointType;
+  if (joint.type == JointType::Fixed && tangent) {
+    const Mat3 R = frameFromAxis(*tangent);  // z = tangent
+    Mat3 F;
+    F << R.col(2), R.col(0), R.col(1);
+    return F;
+  }
   switch (joint.type) {
     case JointType::Revolute:
     case JointType::Prismatic:
@@ -78,7 +105,14 @@ std::unique_ptr<Constraint> makeJoint(const spec::Joint& joint, Body* a, int mar
       break;
     case JointType::Fixed:
       type = "fixed";
-      rows = {point, dot1(Q::AxisX, Q::AxisY), dot1(Q::AxisY, Q::AxisZ), dot1(Q::AxisZ, Q::AxisX)};
+      // A cable has only its tangent: clamp its direction against the other frame's y, z.
+      if (a->frameAxes() == 1 && b->frameAxes() == 3)
+        rows = {point, dot1(Q::AxisX, Q::AxisY), dot1(Q::AxisX, Q::AxisZ)};
+      else if (a->frameAxes() == 3 && b->frameAxes() == 1)
+        rows = {point, dot1(Q::AxisY, Q::AxisX), dot1(Q::AxisZ, Q::AxisX)};
+      else
+        rows = {point, dot1(Q::AxisX, Q::AxisY), dot1(Q::AxisY, Q::AxisZ),
+                dot1(Q::AxisZ, Q::AxisX)};
       break;
     case JointType::Motion: {
       type = "motion";
@@ -93,6 +127,7 @@ std::unique_ptr<Constraint> makeJoint(const spec::Joint& joint, Body* a, int mar
       break;
     }
   }
+  checkAxes(type, rows, *a, *b);
   return std::make_unique<Constraint>(joint.name, type, a, marker_a, b, marker_b, std::move(rows));
 }
 

@@ -24,8 +24,19 @@ Body* systemBody(MultibodySystem& s, const std::string& name) {
   return s.bodies()[i].get();
 }
 
+// Unit tangent of a cable at t = 0 when `p` is on one, else nullptr.
+const Vec3* cableTangent(const spec::Model& model, const spec::PointRef& p, Vec3& out) {
+  const spec::Body* b = findBody(model, p.body);
+  if (!b || b->type != spec::BodyType::Beam || b->formulation.type != "ancf-cable") return nullptr;
+  out = (vec(b->to) - vec(b->from)).normalized();
+  return &out;
+}
+
 void addJoint(MultibodySystem& s, const spec::Model& model, const spec::Joint& j) {
-  const Mat3 R = jointFrame(j);
+  Vec3 tangent;
+  const Vec3* t = cableTangent(model, j.a, tangent);
+  if (!t) t = cableTangent(model, j.b, tangent);
+  const Mat3 R = jointFrame(j, t);
   const MarkerSpec ma = resolvePoint(model, j.a, R, nullptr);
   const MarkerSpec mb = resolvePoint(model, j.b, R, &ma.p_W);
   Body* a = systemBody(s, j.a.body);
