@@ -56,3 +56,65 @@ inline std::string readModel(const std::string& name) {
 }
 
 }  // namespace flexmbd::test
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace flexmbd::test {
+
+// Checks Phi_q, Phi_t, gamma, K = d(M a + Phi_q^T lambda - Q)/dq and C = -dQ/dv of the
+// assembled system against central finite differences, at a random state off the constraint
+// manifold (seed 7), with random a and lambda. Reference: the residual functions themselves.
+inline void checkSystemJacobians(MultibodySystem& sys, double perturbation = 0.05) {
+  const int n = sys.numCoordinates(), m = sys.numConstraints();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  VecX q, v;
+  sys.initialState(q, v);
+  for (int i = 0; i < n; ++i) q[i] += perturbation * u(rng);  // off the manifold, p not unit
+  const VecX a = VecX::NullaryExpr(n, [&] { return u(rng); });
+  const VecX lambda = VecX::NullaryExpr(m, [&] { return 10 * u(rng); });
+  const double t = 0.37;
+
+  // Residual r(q, v) = M(q) a + Phi_q(q)^T lambda - Q(t, q, v).
+  auto residual = [&](const VecX& qq, const VecX& vv) {
+    VecX Ma(n), CL(n);
+    sys.evaluate(t, qq, vv);
+    sys.massTimes(a, Ma);
+    sys.constraintForces(lambda, CL);
+    return VecX(Ma + CL - sys.Q());
+  };
+  const MatX K_fd = fdJacobian([&](const VecX& x) { return residual(x, v); }, q);
+  const MatX C_fd = fdJacobian([&](const VecX& x) { return residual(q, x); }, v);
+  const MatX Phiq_fd = fdJacobian(
+      [&](const VecX& x) { sys.evaluate(t, x, v); return VecX(sys.phi()); }, q);
+
+  sys.evaluate(t, q, v);
+  sys.assembleKkt(a, lambda, {0.0, 1.0, 0.0, 1.0});
+  const MatX kkt = MatX(sys.kkt());
+  EXPECT_LT(relError(kkt.topLeftCorner(n, n), K_fd), 1e-6) << "K";
+  EXPECT_LT(relError(kkt.bottomLeftCorner(m, n), Phiq_fd), 1e-6) << "Phi_q";
+  EXPECT_LT(relError(kkt.topRightCorner(n, m), Phiq_fd.transpose()), 1e-6) << "Phi_q^T";
+  sys.assembleKkt(a, lambda, {0.0, 0.0, 1.0, 1.0});
+  EXPECT_LT(relError(MatX(sys.kkt()).topLeftCorner(n, n), C_fd), 1e-6) << "C";
+  sys.assembleKkt(a, lambda, {1.0, 0.0, 0.0, 1.0});
+  const MatX M = MatX(sys.kkt()).topLeftCorner(n, n);
+  EXPECT_LT(relError(M, M.transpose()), 1e-14) << "M symmetric";
+
+  if (m == 0) return;
+  // Phi_t by differences in t at fixed q.
+  const double ht = 1e-5;
+  auto phiAt = [&](double tt, const VecX& qq) { sys.evaluate(tt, qq, v); return VecX(sys.phi()); };
+  const VecX phit_fd = (phiAt(t + ht, q) - phiAt(t - ht, q)) / (2 * ht);
+  sys.evaluate(t, q, v);
+  EXPECT_LT(relError(sys.phiT(), phit_fd), 1e-6) << "Phi_t";
+  // gamma: along q(s) = q + v s + a s^2 / 2, Phi_ddot = Phi_q a - gamma.
+  const VecX gamma = sys.gamma();
+  const double hs = 1e-4;
+  auto phiPath = [&](double s) { return phiAt(t + s, VecX(q + v * s + 0.5 * a * s * s)); };
+  const VecX phidd = (phiPath(hs) - 2 * phiPath(0) + phiPath(-hs)) / (hs * hs);
+  EXPECT_LT(relError(Phiq_fd * a - gamma, phidd), 1e-5) << "gamma";
+}
+
+}  // namespace flexmbd::test

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "bodies/ancf/hermite.h"
+#include "math/euler.h"
 
 namespace flexmbd {
 
@@ -74,8 +75,32 @@ void AncfCable::kinematics(Quantity what, int marker, const CRefVec& q, const CR
   Jv.setZero();
 }
 
-void AncfCable::angularJacobian(int, const CRefVec&, RefMat) const {
-  throw std::logic_error("an ANCF cable has no rotational coordinates for torques");
+// The tangent a = r_x turns at omega = a x a_dot / |a|^2 (its component along a is not
+// defined for a cable and taken as zero): Jw = skew(a) / |a|^2 dS/dx.
+void AncfCable::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
+  const Marker& mk = markers_[marker];
+  double s[4];
+  hermite::firstDerivatives(mk.xi, elem_.length(), s);
+  const Vec12 e = element(q, mk.element);
+  Vec3 a = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) a += s[i] * e.segment<3>(3 * i);
+  const Mat3 W = euler::skew(a) / a.squaredNorm();
+  for (int i = 0; i < 4; ++i) Jw.middleCols<3>(3 * i) = s[i] * W;
+}
+
+// Jw^T T = s_i (T x a) / |a|^2 per node vector; its derivative in a is
+// skew(T) / A - (T x a) 2 a^T / A^2.
+void AncfCable::addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const {
+  const Marker& mk = markers_[marker];
+  double s[4];
+  hermite::firstDerivatives(mk.xi, elem_.length(), s);
+  const Vec12 e = element(q, mk.element);
+  Vec3 a = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) a += s[i] * e.segment<3>(3 * i);
+  const double A = a.squaredNorm();
+  const Mat3 D = euler::skew(T) / A - (T.cross(a)) * (2 / (A * A)) * a.transpose();
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) H.block<3, 3>(3 * i, 3 * j) += (s[i] * s[j]) * D;
 }
 
 bool AncfCable::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F,

@@ -38,7 +38,7 @@ class AncfCable final : public Body {
                   RefMat J, RefMat Jv) const override;
   void addKinematicsHessian(Quantity, int, const CRefVec&, const Vec3&, RefMat) const override {}
   void angularJacobian(int marker, const CRefVec& q, RefMat Jw) const override;
-  void addAngularHessian(int, const CRefVec&, const Vec3&, RefMat) const override {}
+  void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
   bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const override;
 
   void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
