@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include "io/csv.h"
 #include "support/fixture.h"
 
 namespace flexmbd {
@@ -27,11 +28,22 @@ std::vector<std::string> modelFiles() {
 class EveryModel : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryModel, RunsWithBothIntegratorsAndKeepsConstraints) {
+  // HHT at the model's own step for 0.3 s; the explicit ABM at a hundredth of it for 0.02 s
+  // (flexible scenes are stiff). Static models run as they are.
+  const bool is_static = test::readModel(GetParam()).find("\"static\"") != std::string::npos;
   for (const char* integrator : {"hht", "abm-pece"}) {
+    if (is_static && std::string(integrator) == "abm-pece") continue;
     std::string json = test::readModel(GetParam());
-    ASSERT_TRUE(io::applyOverrides(json, {{"solver.t_end", "0.3"},
-                                          {"solver.integrator", std::string("\"") + integrator + "\""}})
-                    .empty());
+    spec::Model m;
+    ASSERT_TRUE(io::parseModel(json, m).empty());
+    const bool abm = std::string(integrator) == "abm-pece";
+    std::vector<std::pair<std::string, std::string>> sets = {
+        {"solver.integrator", std::string("\"") + integrator + "\""}};
+    if (!is_static) {
+      sets.push_back({"solver.t_end", abm ? "0.02" : "0.3"});
+      if (abm) sets.push_back({"solver.step", io::formatNumber(m.solver.step / 100)});
+    }
+    ASSERT_TRUE(io::applyOverrides(json, sets).empty());
     auto sim = test::build(json);
     double worst = 0;
     const RunResult r = sim->run([&](double, const std::vector<double>&) {
@@ -54,7 +66,8 @@ INSTANTIATE_TEST_SUITE_P(Models, EveryModel, ::testing::ValuesIn(modelFiles()),
 TEST(Models, TheFourFoundationScenesArePresent) {
   const auto files = modelFiles();
   for (const char* m : {"pendulum.json", "double-pendulum.json", "slider-crank.json",
-                        "spatial-fourbar.json"})
+                        "spatial-fourbar.json", "seed-flexible-cantilever.json",
+                        "flexible-pendulum.json", "static-cantilever.json"})
     EXPECT_NE(std::find(files.begin(), files.end(), m), files.end()) << m;
 }
 
@@ -70,6 +83,63 @@ TEST(Models, SliderCrankFollowsItsClosedFormKinematics) {
   });
   ASSERT_EQ(r.status, "ok") << r.error;
   EXPECT_LT(err, 1e-7);
+}
+
+// Runs a model with overrides; returns the rows (t first).
+std::vector<std::vector<double>> rowsOf(const std::string& file,
+                                        const std::vector<std::pair<std::string, std::string>>& sets) {
+  std::string json = test::readModel(file);
+  EXPECT_TRUE(io::applyOverrides(json, sets).empty());
+  auto sim = test::build(json);
+  std::vector<std::vector<double>> rows;
+  const RunResult r = sim->run([&](double t, const std::vector<double>& v) {
+    rows.push_back(v);
+    rows.back().insert(rows.back().begin(), t);
+  });
+  EXPECT_EQ(r.status, "ok") << r.error;
+  return rows;
+}
+
+TEST(Models, SeedFlexibleCantileverAgreesUnderBothIntegrators) {
+  // Reference: the same scene under the other integrator: ABM (explicit, h = 1e-6, below its
+  // stability limit for the wire's axial modes) against HHT (h = 1e-5): tip trajectories over
+  // the first 0.05 s agree to 1e-5 m while the tip falls about 1 cm.
+  const auto abm = rowsOf("seed-flexible-cantilever.json",
+                          {{"solver.integrator", "\"abm-pece\""}, {"solver.step", "1e-6"},
+                           {"solver.t_end", "0.05"}, {"solver.output_step", "1e-3"}});
+  const auto hht = rowsOf("seed-flexible-cantilever.json",
+                          {{"solver.integrator", "\"hht\""}, {"solver.step", "1e-5"},
+                           {"solver.t_end", "0.05"}, {"solver.output_step", "1e-3"}});
+  ASSERT_EQ(abm.size(), hht.size());
+  double diff = 0;
+  for (size_t i = 0; i < abm.size(); ++i)
+    for (int k = 1; k <= 3; ++k) diff = std::max(diff, std::abs(abm[i][k] - hht[i][k]));
+  EXPECT_LT(hht.back()[3], -0.005);
+  EXPECT_LT(diff, 1e-5);
+}
+
+TEST(Models, FlexiblePendulumConservesEnergy) {
+  // Reference: exact conservation (undamped, no external work); HHT's numerical damping acts
+  // on the stiff axial and bending modes and leaves the swing's energy within 1e-5 of its
+  // kinetic energy at the bottom (m g L / 2 = 0.48 J). The spherical joint stays closed.
+  const auto rows = rowsOf("flexible-pendulum.json", {});
+  double e_max = 0, k_max = 0, c_max = 0;
+  for (const auto& r : rows) {
+    e_max = std::max(e_max, std::abs(r[10] - rows[0][10]));
+    k_max = std::max(k_max, r[7]);
+    c_max = std::max(c_max, r[11]);
+  }
+  EXPECT_GT(k_max, 0.4);
+  EXPECT_LT(e_max / k_max, 1e-5);
+  EXPECT_LT(c_max, 1e-9);
+}
+
+TEST(Models, StaticCantileverMatchesTheTabulatedElastica) {
+  // Reference: Mattiasson (1981), PL^2/EI = 2: tip at (1 - 0.16064, -0.49346) L.
+  const auto rows = rowsOf("static-cantilever.json", {});
+  ASSERT_EQ(rows.size(), 10u);
+  EXPECT_NEAR(rows.back()[1], 1 - 0.16064, 2e-5);
+  EXPECT_NEAR(rows.back()[3], -0.49346, 2e-5);
 }
 
 }  // namespace
