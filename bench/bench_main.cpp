@@ -11,8 +11,8 @@
 namespace flexmbd {
 namespace {
 
-std::unique_ptr<Simulation> load(const std::string& file, const std::string& integrator) {
-  std::string text = io::readFile(std::string(FLEXMBD_MODELS_DIR) + "/" + file);
+std::unique_ptr<Simulation> fromText(std::string text, const std::string& integrator,
+                                     const std::string& file) {
   spec::Model model;
   auto issues = io::applyOverrides(text, {{"solver.integrator", "\"" + integrator + "\""}});
   if (issues.empty()) issues = io::parseModel(text, model);
@@ -22,9 +22,24 @@ std::unique_ptr<Simulation> load(const std::string& file, const std::string& int
   return sim;
 }
 
-// Steps the scene with the model's own step h; reports the time per step.
-void stepScene(benchmark::State& st, const std::string& file, const std::string& integrator) {
-  auto sim = load(file, integrator);
+std::unique_ptr<Simulation> load(const std::string& file, const std::string& integrator) {
+  return fromText(io::readFile(std::string(FLEXMBD_MODELS_DIR) + "/" + file), integrator, file);
+}
+
+// The issue 3 speed scene: a cable cantilever under gravity, L = 1 m, steel, 0.01 m square
+// section, n elements, h = 1e-3.
+std::string cableCantilever(int n) {
+  return R"({"bodies": [{"name": "beam", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0],
+      "up": [0, 0, 1], "section": {"shape": "rectangle", "width": 0.01, "height": 0.01},
+      "material": {"density": 7800, "youngs_modulus": 2e11},
+      "formulation": {"type": "ancf-cable", "elements": )" + std::to_string(n) + R"(}}],
+    "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "beam", "s": 0}, "b": {"body": "ground"}}],
+    "solver": {"integrator": "hht", "step": 1e-3}})";
+}
+
+// Steps a scene with the model's own step h; reports the time per step.
+void stepSimulation(benchmark::State& st, std::unique_ptr<Simulation> sim,
+                    const std::string& integrator) {
   const spec::Solver& so = sim->model().solver;
   IntegratorOptions o;
   o.alpha = so.alpha;
@@ -42,6 +57,17 @@ void stepScene(benchmark::State& st, const std::string& file, const std::string&
   st.counters["constraints"] = sim->system().numConstraints();
 }
 
+void stepScene(benchmark::State& st, const std::string& file, const std::string& integrator) {
+  stepSimulation(st, load(file, integrator), integrator);
+}
+
+// Time per step divided by the element count is the "us per element per step" figure.
+void stepCable(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  stepSimulation(st, fromText(cableCantilever(n), "hht", "cable"), "hht");
+  st.counters["elements"] = n;
+}
+
 }  // namespace
 }  // namespace flexmbd
 
@@ -54,6 +80,9 @@ int registerScenes() {
       benchmark::RegisterBenchmark((std::string(scene) + "/" + integ).c_str(), flexmbd::stepScene,
                                    std::string(scene) + ".json", std::string(integ))
           ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("cable-cantilever/hht", flexmbd::stepCable)
+      ->Arg(64)->Arg(256)->Arg(1024)
+      ->Unit(benchmark::kMicrosecond);
   return 0;
 }
 const int registered = registerScenes();

@@ -1,6 +1,7 @@
 #include "integrators/hht.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace flexmbd {
@@ -9,8 +10,8 @@ void Hht::initialize(Dae& dae, const State&) {
   const int n = dae.numCoordinates(), m = dae.numConstraints();
   solver_ = makeKktSolver(options_.linear_solver);
   solver_->analyze(dae.kkt());
-  F0_ = Ma_ = CL_ = a_ = q_ = v_ = w_ = Eigen::VectorXd::Zero(n);
-  lambda_ = Eigen::VectorXd::Zero(m);
+  F0_ = Ma_ = CL_ = a_ = q_ = v_ = w_ = da_ = Eigen::VectorXd::Zero(n);
+  lambda_ = dl_ = Eigen::VectorXd::Zero(m);
   rhs_ = Eigen::VectorXd::Zero(n + m);
 }
 
@@ -29,21 +30,35 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
   lambda_ = s.lambda;
   // Convergence weights on the position correction dq = beta h^2 da.
   w_ = (options_.tolerance * (dae.coordinateScale().array() + s.q.array().abs())).inverse();
-  for (int it = 0; it < options_.max_iterations; ++it) {
+  double merit = std::numeric_limits<double>::infinity(), theta = 1.0;
+  int backtracks = 0;
+  for (int it = 0; it < options_.max_iterations + backtracks; ++it) {
     q_ = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
     v_ = s.v + h * ((1 - gamma) * s.a + gamma * a_);
     dae.evaluate(t1, q_, v_);
     ++stats_.evaluations;
-    ++stats_.newton_iterations;
-    // Residual [r1; r2] and Newton matrix at the iterate.
+    // Residual [r1; r2] at the iterate.
     dae.massTimes(a_, Ma_);
     dae.constraintForces(lambda_, CL_);
     rhs_.head(n) = -(Ma_ + (1 + alpha) * (CL_ - dae.Q()) - alpha * F0_);
     rhs_.tail(m) = -dae.phi() / (beta * h * h);
-    if (!rhs_.allFinite()) {
+    const double norm = rhs_.allFinite() ? rhs_.norm() : std::numeric_limits<double>::infinity();
+    // Backtracking: a Newton step that increased the residual is halved (at most 6 times).
+    if (norm > merit && backtracks < 6) {
+      theta *= 0.5;
+      ++backtracks;
+      a_ -= theta * da_;
+      lambda_ -= theta * dl_;
+      continue;
+    }
+    if (!std::isfinite(norm)) {
       last_reason_ = "non-finite residual";
       return false;
     }
+    merit = norm;
+    theta = 1.0;
+    // Newton matrix at the iterate; full correction.
+    ++stats_.newton_iterations;
     dae.assembleKkt(a_, lambda_, c);
     ++stats_.factorizations;
     if (!solver_->factorize(dae.kkt())) {
@@ -51,9 +66,11 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
       return false;
     }
     solver_->solve(rhs_);
-    a_ += rhs_.head(n);
-    lambda_ += rhs_.tail(m);
-    const double err = (beta * h * h * rhs_.head(n).cwiseProduct(w_)).lpNorm<Eigen::Infinity>();
+    da_ = rhs_.head(n);
+    dl_ = rhs_.tail(m);
+    a_ += da_;
+    lambda_ += dl_;
+    const double err = (beta * h * h * da_.cwiseProduct(w_)).lpNorm<Eigen::Infinity>();
     if (err <= 1.0) {
       s.q = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
       s.v = s.v + h * ((1 - gamma) * s.a + gamma * a_);

@@ -5,8 +5,10 @@
 //   M a1 + (1 + alpha) (Phi_q^T lambda - Q)_1 - alpha (Phi_q^T lambda - Q)_0 = 0,
 //   Phi(q1, t1) / (beta h^2) = 0                  (position constraints, scaled)
 // whose Jacobian is the Dae's KKT matrix with cM = 1, cK = (1 + alpha) beta h^2,
-// cC = (1 + alpha) gamma h, cL = 1 + alpha. A step whose Newton iteration does not converge
-// is retried with half the step (up to max_halvings times), then fails.
+// cC = (1 + alpha) gamma h, cL = 1 + alpha. A Newton correction that increases the residual
+// norm is halved (backtracking, up to 6 times per step: the first iterations on very stiff
+// meshes overshoot otherwise). A step whose Newton iteration does not converge is retried with
+// half the step (up to max_halvings times), then fails.
 #pragma once
 
 #include "integrators/integrator.h"
@@ -28,7 +30,7 @@ class Hht final : public Integrator {
   IntegratorOptions options_;
   std::unique_ptr<KktSolver> solver_;
   IntegratorStats stats_;
-  Eigen::VectorXd F0_, Ma_, CL_, rhs_, a_, lambda_, q_, v_, w_;
+  Eigen::VectorXd F0_, Ma_, CL_, rhs_, a_, lambda_, q_, v_, w_, da_, dl_;
   State saved_;
   std::string last_reason_;
 };
