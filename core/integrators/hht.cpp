@@ -31,6 +31,8 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
   // Convergence weights on the position correction dq = beta h^2 da.
   w_ = (options_.tolerance * (dae.coordinateScale().array() + s.q.array().abs())).inverse();
   double merit = std::numeric_limits<double>::infinity(), theta = 1.0;
+  double last_err = std::numeric_limits<double>::infinity();
+  bool refactor = true;
   int backtracks = 0;
   for (int it = 0; it < options_.max_iterations + backtracks; ++it) {
     q_ = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
@@ -57,13 +59,16 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
     }
     merit = norm;
     theta = 1.0;
-    // Newton matrix at the iterate; full correction.
+    // Newton matrix at the iterate, kept for the next iteration while the corrections shrink
+    // at least fivefold (modified Newton); a backtracked step always refactors.
     ++stats_.newton_iterations;
-    dae.assembleKkt(a_, lambda_, c);
-    ++stats_.factorizations;
-    if (!solver_->factorize(dae.kkt())) {
-      last_reason_ = "singular Newton matrix (redundant constraints or a singular configuration)";
-      return false;
+    if (refactor || backtracks > 0) {
+      dae.assembleKkt(a_, lambda_, c);
+      ++stats_.factorizations;
+      if (!solver_->factorize(dae.kkt())) {
+        last_reason_ = "singular Newton matrix (redundant constraints or a singular configuration)";
+        return false;
+      }
     }
     solver_->solve(rhs_);
     da_ = rhs_.head(n);
@@ -71,6 +76,8 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
     a_ += da_;
     lambda_ += dl_;
     const double err = (beta * h * h * da_.cwiseProduct(w_)).lpNorm<Eigen::Infinity>();
+    refactor = err > 0.2 * last_err;
+    last_err = err;
     if (err <= 1.0) {
       s.q = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
       s.v = s.v + h * ((1 - gamma) * s.a + gamma * a_);

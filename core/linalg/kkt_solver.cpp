@@ -33,11 +33,13 @@ class KluSolver final : public KktSolver {
     int* Ap = const_cast<int*>(A.outerIndexPtr());
     int* Ai = const_cast<int*>(A.innerIndexPtr());
     double* Ax = const_cast<double*>(A.valuePtr());
-    // Reuse the pivot sequence while it stays well conditioned.
-    if (numeric_ && klu_refactor(Ap, Ai, Ax, symbolic_, numeric_, &common_) &&
-        klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_) &&
-        common_.rgrowth > 1e-3 * rgrowth_full_) {
-      return true;
+    // Reuse the pivot sequence while it stays well conditioned (pivot growth checked on every
+    // 8th refactorization: the check costs a fifth of a refactorization).
+    if (numeric_ && klu_refactor(Ap, Ai, Ax, symbolic_, numeric_, &common_)) {
+      if (++refactors_ % 8 != 0) return true;
+      if (klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_) &&
+          common_.rgrowth > 1e-3 * rgrowth_full_)
+        return true;
     }
     if (numeric_) klu_free_numeric(&numeric_, &common_);
     numeric_ = klu_factor(Ap, Ai, Ax, symbolic_, &common_);
@@ -57,6 +59,7 @@ class KluSolver final : public KktSolver {
   klu_symbolic* symbolic_ = nullptr;
   klu_numeric* numeric_ = nullptr;
   double rgrowth_full_ = 1.0;
+  long refactors_ = 0;
   bool empty_ = false;
 };
 

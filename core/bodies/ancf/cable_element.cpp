@@ -102,7 +102,7 @@ void CableElement::addForce(const Vec12& e, Vec12& Q, Mat12* K, double c) const 
     if (!K) continue;
     const Mat3 H = (c * wa_[g] * EA_) * (a * a.transpose() + eps * Mat3::Identity());
     for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i) K->block<3, 3>(3 * i, 3 * j) += (s[i] * s[j]) * H;
+      for (int i = 0; i <= j; ++i) K->block<3, 3>(3 * i, 3 * j) += (s[i] * s[j]) * H;
   }
   // Bending: U_g = EI f(a, b) / 2 with a = r_x, b = r_xx.
   for (int g = 0; g < kBending; ++g) {
@@ -115,11 +115,16 @@ void CableElement::addForce(const Vec12& e, Vec12& Q, Mat12* K, double c) const 
     const double ch = c * h;
     const Mat3 fba = k.fab.transpose();
     for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i)
+      for (int i = 0; i <= j; ++i)
         K->block<3, 3>(3 * i, 3 * j) +=
             ch * (s1[i] * s1[j] * k.faa + s1[i] * s2[j] * k.fab + s2[i] * s1[j] * fba +
                   s2[i] * s2[j] * k.fbb);
   }
+  // The Hessian is symmetric: the blocks above the diagonal were summed, mirror them.
+  if (K)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < j; ++i)
+        K->block<3, 3>(3 * j, 3 * i) = K->block<3, 3>(3 * i, 3 * j).transpose();
 }
 
 }  // namespace flexmbd

@@ -21,7 +21,8 @@ class CableElement {
 
   // Strain energy (J) of the element coordinates e = [r1, r1_x, r2, r2_x].
   double energy(const Vec12& e) const;
-  // Adds the elastic force -dU/de to Q and, when K is not null, c * d2U/de2 to K.
+  // Adds the elastic force -dU/de to Q and, when K is not null, c * d2U/de2 to K (K must
+  // hold a symmetric matrix on entry: its lower blocks are rewritten from the upper ones).
   void addForce(const Vec12& e, Vec12& Q, Mat12* K, double c) const;
 
   double length() const { return L_; }
