@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "analysis/initial_conditions.h"
+#include "bodies/ancf/cable_element.h"
 #include "io/model_io.h"
 #include "simulation.h"
 
@@ -68,6 +69,24 @@ void stepCable(benchmark::State& st) {
   st.counters["elements"] = n;
 }
 
+// One element's elastic force (and, with state.range(0) = 1, its tangent stiffness) at a
+// bent configuration: the hot loop of ANCF bodies.
+void cableElementForce(benchmark::State& st) {
+  const CableElement el(1.0 / 64, 2e7, 166.67);
+  Vec12 e;
+  e << 0, 0, 0, 1, 0, 0.1, 1.0 / 64, 0, 0.001, 0.99, 0.01, 0.12;
+  const bool with_k = st.range(0) == 1;
+  Vec12 Q;
+  Mat12 K;
+  for (auto _ : st) {
+    Q.setZero();
+    K.setZero();
+    el.addForce(e, Q, with_k ? &K : nullptr, 1.0);
+    benchmark::DoNotOptimize(Q.data());
+    benchmark::DoNotOptimize(K.data());
+  }
+}
+
 }  // namespace
 }  // namespace flexmbd
 
@@ -80,6 +99,8 @@ int registerScenes() {
       benchmark::RegisterBenchmark((std::string(scene) + "/" + integ).c_str(), flexmbd::stepScene,
                                    std::string(scene) + ".json", std::string(integ))
           ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("cable-element/force", flexmbd::cableElementForce)->Arg(0);
+  benchmark::RegisterBenchmark("cable-element/force+tangent", flexmbd::cableElementForce)->Arg(1);
   benchmark::RegisterBenchmark("cable-cantilever/hht", flexmbd::stepCable)
       ->Arg(64)->Arg(256)->Arg(1024)
       ->Unit(benchmark::kMicrosecond);
