@@ -44,6 +44,9 @@ class Body {
   // How many marker frame axes the body defines: 3 (a full frame), or 1 (AxisX only: the
   // tangent of a cable).
   virtual int frameAxes() const { return 3; }
+  // True when the marker frame is carried by cross-section directors that can shear against
+  // the centreline tangent (AxisX): a clamp must then hold the tangent itself.
+  virtual bool shearableFrame() const { return false; }
 
   // Initial coordinates and velocities of this body (segments of q, v).
   virtual void initialState(RefVec q, RefVec v) const = 0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "bodies/ancf/ancf_beam.h"
 #include "bodies/ancf/ancf_cable.h"
 #include "bodies/rigid/rigid_body.h"
 #include "math/euler.h"
@@ -117,6 +118,37 @@ std::unique_ptr<Body> makeCable(const spec::Body& b) {
   return std::make_unique<AncfCable>(b.name, d);
 }
 
+// Torsion constant of the section (rectangle: Roark's approximation, a >= b).
+double torsionConstant(const spec::Section& s) {
+  if (s.shape == "circle") return M_PI * std::pow(s.diameter, 4) / 32;
+  if (s.shape != "rectangle") return s.J;
+  const double a = std::max(s.width, s.height), b = std::min(s.width, s.height);
+  return a * b * b * b * (1.0 / 3 - 0.21 * b / a * (1 - std::pow(b / a, 4) / 12));
+}
+
+// A beam as a fully parameterized ANCF beam (elastic line approach, beam_element.h).
+std::unique_ptr<Body> makeAncfBeam(const spec::Body& b) {
+  double A, Iy, Iz;
+  sectionProperties(b.section, A, Iy, Iz);
+  const spec::Material& m = b.material;
+  const double E = m.youngs_modulus, G = E / (2 * (1 + m.poisson_ratio));
+  BeamData d;
+  d.from = vec(b.from);
+  d.to = vec(b.to);
+  d.frame = referenceFrame(b);
+  d.elements = b.formulation.elements;
+  d.rhoA = m.density * A;
+  d.rhoIy = m.density * Iy;
+  d.rhoIz = m.density * Iz;
+  const double shear_factor = b.section.shape == "circle" ? 0.9 : 5.0 / 6.0;
+  d.section = {E * A, E * Iy, E * Iz, G * torsionConstant(b.section), shear_factor * G * A, G * A};
+  d.alpha = m.damping.mass_proportional;
+  d.beta = m.damping.stiffness_proportional;
+  d.v0 = vec(b.velocity);
+  d.omega0 = vec(b.angular_velocity);
+  return std::make_unique<AncfBeam>(b.name, d);
+}
+
 }  // namespace
 
 Mat3 referenceFrame(const spec::Body& b) {
@@ -138,9 +170,10 @@ std::unique_ptr<Body> makeBody(const spec::Body& b, std::vector<spec::Issue>& er
   if (b.type == spec::BodyType::Rigid) return makeRigid(b, errors);
   if (b.formulation.type == "rigid") return makeRigidContinuum(b);
   if (b.type == spec::BodyType::Beam && b.formulation.type == "ancf-cable") return makeCable(b);
+  if (b.type == spec::BodyType::Beam && b.formulation.type == "ancf-beam") return makeAncfBeam(b);
   errors.push_back({b.path + ".formulation.type",
                     "formulation '" + b.formulation.type +
-                        "' is not available yet (rigid, ancf-cable)"});
+                        "' is not available yet (rigid, ancf-cable, ancf-beam)"});
   return nullptr;
 }
 

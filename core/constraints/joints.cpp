@@ -110,6 +110,12 @@ std::unique_ptr<Constraint> makeJoint(const spec::Joint& joint, Body* a, int mar
         rows = {point, dot1(Q::AxisX, Q::AxisY), dot1(Q::AxisX, Q::AxisZ)};
       else if (a->frameAxes() == 3 && b->frameAxes() == 1)
         rows = {point, dot1(Q::AxisY, Q::AxisX), dot1(Q::AxisZ, Q::AxisX)};
+      // A director frame (ANCF beam) can shear against its tangent: clamp the tangent's
+      // direction and the twist, and leave the shear to the element.
+      else if (a->shearableFrame())
+        rows = {point, dot1(Q::AxisX, Q::AxisY), dot1(Q::AxisX, Q::AxisZ), dot1(Q::AxisY, Q::AxisZ)};
+      else if (b->shearableFrame())
+        rows = {point, dot1(Q::AxisY, Q::AxisX), dot1(Q::AxisZ, Q::AxisX), dot1(Q::AxisY, Q::AxisZ)};
       else
         rows = {point, dot1(Q::AxisX, Q::AxisY), dot1(Q::AxisY, Q::AxisZ),
                 dot1(Q::AxisZ, Q::AxisX)};

@@ -54,7 +54,7 @@ TEST(BodyRegistry, FlexibleFormulationsAreReportedAsNotYetAvailable) {
     {"name": "rod", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
      "section": {"shape": "circle", "diameter": 0.01},
      "material": {"density": 7800, "youngs_modulus": 2e11},
-     "formulation": {"type": "ancf-beam", "elements": 4}}]})J"), std::runtime_error);
+     "formulation": {"type": "modal", "modes": 4}}]})J"), std::runtime_error);
 }
 
 }  // namespace

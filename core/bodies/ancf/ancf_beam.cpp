@@ -1,0 +1,219 @@
+#include "bodies/ancf/ancf_beam.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "bodies/ancf/hermite.h"
+#include "math/euler.h"
+
+namespace flexmbd {
+
+namespace {
+const int kCentre[4] = {0, 1, 4, 5};  // nodal vectors of the centreline: r1, r1_x, r2, r2_x
+}
+
+AncfBeam::AncfBeam(std::string name, const BeamData& d)
+    : Body(std::move(name)), d_(d), ne_(d.elements),
+      elem_((d.to - d.from).norm() / d.elements, d.section) {
+  const double L = elem_.length();
+  static const double x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                              0.9305681557970263};
+  static const double w[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                              0.1739274225687269};
+  // Centreline mass and gravity (Hermite), directors' rotary inertia (linear).
+  m_.setZero();
+  gravity_.setZero();
+  for (int g = 0; g < 4; ++g) {
+    double s[4];
+    hermite::values(x[g], L, s);
+    for (int i = 0; i < 4; ++i) {
+      gravity_[kCentre[i]] += d.rhoA * L * w[g] * s[i];
+      for (int j = 0; j < 4; ++j) m_(kCentre[i], kCentre[j]) += d.rhoA * L * w[g] * s[i] * s[j];
+    }
+  }
+  const double lin[2][2] = {{L / 3, L / 6}, {L / 6, L / 3}};
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      m_(2 + 4 * i, 2 + 4 * j) = d.rhoIz * lin[i][j];  // d1 = r_y: int y^2 dA = Iz
+      m_(3 + 4 * i, 3 + 4 * j) = d.rhoIy * lin[i][j];  // d2 = r_z: int z^2 dA = Iy
+    }
+  for (int e = 0; e < ne_; ++e) {
+    element_coords_.push_back(allCoordinates(24));
+    for (int& i : element_coords_.back()) i += 12 * e;
+  }
+}
+
+void AncfBeam::initialState(RefVec q, RefVec v) const {
+  const Vec3 axis = d_.to - d_.from, mid = 0.5 * (d_.from + d_.to);
+  for (int k = 0; k <= ne_; ++k) {
+    const Vec3 r = d_.from + axis * (static_cast<double>(k) / ne_);
+    q.segment<3>(12 * k) = r;
+    v.segment<3>(12 * k) = d_.v0 + d_.omega0.cross(r - mid);
+    for (int c = 0; c < 3; ++c) {
+      q.segment<3>(12 * k + 3 + 3 * c) = d_.frame.col(c);
+      v.segment<3>(12 * k + 3 + 3 * c) = d_.omega0.cross(d_.frame.col(c));
+    }
+  }
+}
+
+int AncfBeam::addMarker(const MarkerSpec& m) {
+  if (m.s < 0 || m.s > 1) throw std::invalid_argument("a point on a beam needs s in [0, 1]");
+  const double x = m.s * ne_;
+  const int e = std::min(static_cast<int>(std::floor(x)), ne_ - 1);
+  markers_.push_back({e, x - e, d_.frame.transpose() * m.R_W});
+  return static_cast<int>(markers_.size()) - 1;
+}
+
+const std::vector<int>& AncfBeam::markerCoordinates(int marker) const {
+  return element_coords_[markers_[marker].element];
+}
+
+void AncfBeam::directorWeights(int c, double xi, double w[8]) const {
+  for (int i = 0; i < 8; ++i) w[i] = 0;
+  double s[4];
+  if (c < 1) {
+    if (c < 0)
+      hermite::values(xi, elem_.length(), s);
+    else
+      hermite::firstDerivatives(xi, elem_.length(), s);
+    for (int i = 0; i < 4; ++i) w[kCentre[i]] = s[i];
+  } else {
+    w[c + 1] = 1 - xi;  // r_y: vectors 2, 6; r_z: 3, 7
+    w[c + 5] = xi;
+  }
+}
+
+void AncfBeam::weights(Quantity what, const Marker& mk, double w[8]) const {
+  if (what == Quantity::Position) return directorWeights(-1, mk.xi, w);
+  const int k = static_cast<int>(what) - 1;
+  for (int i = 0; i < 8; ++i) w[i] = 0;
+  for (int c = 0; c < 3; ++c) {
+    if (mk.C(c, k) == 0.0) continue;
+    double wc[8];
+    directorWeights(c, mk.xi, wc);
+    for (int i = 0; i < 8; ++i) w[i] += mk.C(c, k) * wc[i];
+  }
+}
+
+void AncfBeam::kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec&, Vec3& x,
+                          RefMat J, RefMat Jv) const {
+  const Marker& mk = markers_[marker];
+  double w[8];
+  weights(what, mk, w);
+  const Vec24 e = element(q, mk.element);
+  x.setZero();
+  for (int i = 0; i < 8; ++i) {
+    x += w[i] * e.segment<3>(3 * i);
+    J.middleCols<3>(3 * i) = w[i] * Mat3::Identity();
+  }
+  Jv.setZero();
+}
+
+// omega = (t x t_dot + d1 x d1_dot + d2 x d2_dot) / 2 for the (near-orthonormal) frame.
+void AncfBeam::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
+  const Marker& mk = markers_[marker];
+  const Vec24 e = element(q, mk.element);
+  Jw.setZero();
+  for (int k = 0; k < 3; ++k) {
+    double w[8];
+    directorWeights(k, mk.xi, w);
+    Vec3 d = Vec3::Zero();
+    for (int i = 0; i < 8; ++i) d += w[i] * e.segment<3>(3 * i);
+    const Mat3 S = 0.5 * euler::skew(d);
+    for (int i = 0; i < 8; ++i) Jw.middleCols<3>(3 * i) += w[i] * S;
+  }
+}
+
+// Jw^T T = sum_k J_k^T (T x d_k) / 2 with d_k = J_k e: its e-derivative is
+// sum_k J_k^T skew(T) J_k / 2.
+void AncfBeam::addAngularHessian(int marker, const CRefVec&, const Vec3& T, RefMat H) const {
+  const Marker& mk = markers_[marker];
+  const Mat3 S = 0.5 * euler::skew(T);
+  for (int k = 0; k < 3; ++k) {
+    double w[8];
+    directorWeights(k, mk.xi, w);
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i)
+        if (w[i] != 0.0 && w[j] != 0.0) H.block<3, 3>(3 * i, 3 * j) += (w[i] * w[j]) * S;
+  }
+}
+
+bool AncfBeam::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const {
+  // At a node: F on r; virtual rotations of the frame give T = sum_k d_k x Q_dk.
+  const Marker& mk = markers_[marker];
+  if (mk.xi != 0.0 && mk.xi != 1.0) return false;
+  const int i = mk.xi == 0.0 ? 0 : 12;
+  F = Q.segment<3>(i);
+  T.setZero();
+  for (int k = 1; k <= 3; ++k)
+    T += Vec3(q.segment<3>(12 * mk.element + i + 3 * k)).cross(Vec3(Q.segment<3>(i + 3 * k)));
+  return true;
+}
+
+void AncfBeam::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
+  const bool damped = d_.alpha != 0.0 || d_.beta != 0.0;
+  Mat24 K;
+  for (int e = 0; e < ne_; ++e) {
+    Vec24 Qe;
+    for (int i = 0; i < 8; ++i) Qe.segment<3>(3 * i) = gravity_[i] * g;
+    if (d_.beta != 0.0) K.setZero();
+    elem_.addForce(element(q, e), Qe, d_.beta != 0.0 ? &K : nullptr, 1.0);
+    if (damped) {
+      const Vec24 ve = element(v, e);
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j) Qe.segment<3>(3 * i) -= d_.alpha * m_(i, j) * ve.segment<3>(3 * j);
+      if (d_.beta != 0.0) Qe.noalias() -= d_.beta * K * ve;
+    }
+    Q.segment<24>(12 * e) += Qe;
+  }
+}
+
+void AncfBeam::addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const {
+  for (int e = 0; e < ne_; ++e)
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        if (m_(i, j) != 0.0) out.segment<3>(12 * e + 3 * i) += m_(i, j) * a.segment<3>(12 * e + 3 * j);
+}
+
+void AncfBeam::addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
+                                  double cM, double cK, double cC,
+                                  std::vector<MatX>& blocks) const {
+  // (cM + cC alpha) M_e + (cK + cC beta) K_e; the q-derivative of beta K(q) v is left out.
+  const double cm = cM + cC * d_.alpha, ck = cK + cC * d_.beta;
+  Mat24 K;
+  Vec24 dummy = Vec24::Zero();
+  for (int e = 0; e < ne_; ++e) {
+    Eigen::Ref<MatX> B = blocks[e];
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        if (m_(i, j) != 0.0) B.block<3, 3>(3 * i, 3 * j).diagonal().array() += cm * m_(i, j);
+    if (ck == 0.0) continue;
+    K.setZero();
+    elem_.addForce(element(q, e), dummy, &K, ck);
+    B += K;
+  }
+}
+
+double AncfBeam::kineticEnergy(const CRefVec&, const CRefVec& v) const {
+  double T = 0;
+  for (int e = 0; e < ne_; ++e)
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        T += 0.5 * m_(i, j) * v.segment<3>(12 * e + 3 * i).dot(v.segment<3>(12 * e + 3 * j));
+  return T;
+}
+
+double AncfBeam::potentialEnergy(const CRefVec& q, const Vec3& g) const {
+  double V = 0;
+  for (int e = 0; e < ne_; ++e)
+    for (int i = 0; i < 8; ++i) V -= gravity_[i] * g.dot(q.segment<3>(12 * e + 3 * i));
+  return V;
+}
+
+double AncfBeam::strainEnergy(const CRefVec& q) const {
+  double U = 0;
+  for (int e = 0; e < ne_; ++e) U += elem_.energy(element(q, e));
+  return U;
+}
+
+}  // namespace flexmbd

@@ -1,0 +1,131 @@
+#include "bodies/ancf/beam_element.h"
+
+#include "bodies/ancf/hermite.h"
+
+namespace flexmbd {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+// Gauss-Legendre points and weights on [0, 1] for n = 2..5.
+void gauss(int n, double* x, double* w) {
+  static const double p[6][5] = {{}, {}, {-0.5773502691896258, 0.5773502691896258},
+                                 {-0.7745966692414834, 0.0, 0.7745966692414834},
+                                 {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526},
+                                 {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640}};
+  static const double q[6][5] = {{}, {}, {1.0, 1.0},
+                                 {0.5555555555555556, 0.8888888888888888, 0.5555555555555556},
+                                 {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538},
+                                 {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665, 0.2369268850561891}};
+  for (int i = 0; i < n; ++i) {
+    x[i] = 0.5 * (p[n][i] + 1);
+    w[i] = 0.5 * q[n][i];
+  }
+}
+
+// Nodal vector indices: node 1 = r 0, r_x 1, r_y 2, r_z 3; node 2 = 4..7.
+struct Interp {
+  double rx[8] = {}, rxx[8] = {}, d1[8] = {}, d2[8] = {}, d1x[8] = {}, d2x[8] = {};
+};
+
+Interp interpolation(double xi, double L) {
+  Interp f;
+  double s1[4], s2[4];
+  hermite::firstDerivatives(xi, L, s1);
+  hermite::secondDerivatives(xi, L, s2);
+  const int centre[4] = {0, 1, 4, 5};
+  for (int i = 0; i < 4; ++i) f.rx[centre[i]] = s1[i], f.rxx[centre[i]] = s2[i];
+  f.d1[2] = 1 - xi, f.d1[6] = xi;
+  f.d2[3] = 1 - xi, f.d2[7] = xi;
+  f.d1x[2] = -1 / L, f.d1x[6] = 1 / L;
+  f.d2x[3] = -1 / L, f.d2x[7] = 1 / L;
+  return f;
+}
+
+Vec3 combine(const double* c, const Vec24& e) {
+  Vec3 v = Vec3::Zero();
+  for (int i = 0; i < 8; ++i)
+    if (c[i] != 0.0) v += c[i] * e.segment<3>(3 * i);
+  return v;
+}
+
+}  // namespace
+
+BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
+  double x[5], w[5];
+  // Adds the term c_0 u_0.v_0 (+ c_1 u_1.v_1) + s0 at each of n Gauss points.
+  auto add = [&](int n, double k, double s0, auto&& fill) {
+    gauss(n, x, w);
+    for (int g = 0; g < n; ++g) {
+      const Interp f = interpolation(x[g], L);
+      Term t;
+      t.s0 = s0;
+      t.weight = w[g] * L * k;
+      fill(f, t);
+      terms_.push_back(t);
+    }
+  };
+  auto copy = [](const double* from, double* to, double c = 1.0) {
+    for (int i = 0; i < 8; ++i) to[i] = c * from[i];
+  };
+  // Elastic line: axial strain (5 points, exact) and curvatures (4 points).
+  add(5, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0], 0.5), copy(f.rx, t.b[0]); });
+  add(4, sec.EIz, 0.0, [&](const Interp& f, Term& t) { copy(f.rxx, t.a[0]), copy(f.d1, t.b[0]); });
+  add(4, sec.EIy, 0.0, [&](const Interp& f, Term& t) { copy(f.rxx, t.a[0]), copy(f.d2, t.b[0]); });
+  // Torsion (d2_x . d1 - d1_x . d2) / 2.
+  add(2, sec.GJ, 0.0, [&](const Interp& f, Term& t) {
+    t.products = 2;
+    copy(f.d2x, t.a[0], 0.5), copy(f.d1, t.b[0]);
+    copy(f.d1x, t.a[1], -0.5), copy(f.d2, t.b[1]);
+  });
+  // Shear, reduced integration (3 points).
+  add(3, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d1, t.b[0]); });
+  add(3, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d2, t.b[0]); });
+  // Cross-section stretch and distortion (2 points).
+  add(2, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0], 0.5), copy(f.d1, t.b[0]); });
+  add(2, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d2, t.a[0], 0.5), copy(f.d2, t.b[0]); });
+  add(2, sec.GA, 0.0, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0]), copy(f.d2, t.b[0]); });
+}
+
+double BeamElement::energy(const Vec24& e) const {
+  double U = 0;
+  for (const Term& t : terms_) {
+    double s = t.s0;
+    for (int k = 0; k < t.products; ++k) s += combine(t.a[k], e).dot(combine(t.b[k], e));
+    U += 0.5 * t.weight * s * s;
+  }
+  return U;
+}
+
+void BeamElement::addForce(const Vec24& e, Vec24& Q, Mat24* K, double c) const {
+  Eigen::Matrix<double, 3, 8> g;
+  for (const Term& t : terms_) {
+    // s and ds/dn_i = sum_k a_ki v_k + b_ki u_k.
+    double s = t.s0;
+    g.setZero();
+    for (int k = 0; k < t.products; ++k) {
+      const Vec3 u = combine(t.a[k], e), v = combine(t.b[k], e);
+      s += u.dot(v);
+      for (int i = 0; i < 8; ++i) g.col(i) += t.a[k][i] * v + t.b[k][i] * u;
+    }
+    for (int i = 0; i < 8; ++i) Q.segment<3>(3 * i) -= t.weight * s * g.col(i);
+    if (!K) continue;
+    // d2(w s^2 / 2) = w (g g^T + s d2s), d2s/dn_i dn_j = sum_k (a_ki b_kj + b_ki a_kj) I.
+    const double cw = c * t.weight;
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i <= j; ++i) {
+        double h = 0;
+        for (int k = 0; k < t.products; ++k) h += t.a[k][i] * t.b[k][j] + t.b[k][i] * t.a[k][j];
+        auto B = K->block<3, 3>(3 * i, 3 * j);
+        B.noalias() += cw * g.col(i) * g.col(j).transpose();
+        if (h != 0.0) B.diagonal().array() += cw * s * h;
+      }
+  }
+  if (K)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < j; ++i)
+        K->block<3, 3>(3 * j, 3 * i) = K->block<3, 3>(3 * i, 3 * j).transpose();
+}
+
+}  // namespace flexmbd

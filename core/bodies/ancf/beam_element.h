@@ -1,0 +1,53 @@
+// Strain energy of the fully parameterized ANCF beam element: 2 nodes x [r, r_x, r_y, r_z]
+// (24 coordinates; Shabana & Yakoub 2001). The centreline r(x) is cubic Hermite in (r, r_x);
+// the cross-section directors d1 = r_y (width) and d2 = r_z (height) are linear in x.
+//
+// Locking remedy: the elastic line approach (Gerstmayr & Shabana 2006). Axial strain and
+// the two bending curvatures come from the centreline,
+//   eps = (r_x.r_x - 1) / 2,   kappa_1 = r_xx . d1,   kappa_2 = r_xx . d2,
+// with stiffnesses EA, E Iz, E Iy; the remaining Green-Lagrange components are evaluated on
+// the centreline, where the deformation gradient is exactly [r_x, r_y, r_z]:
+//   shear 2 E_xy = r_x.d1, 2 E_xz = r_x.d2 (k G A, reduced 3-point integration),
+//   cross-section E_yy = (d1.d1 - 1)/2, E_zz = (d2.d2 - 1)/2 (E A), 2 E_yz = d1.d2 (G A),
+// and torsion tau = (d2_x.d1 - d1_x.d2) / 2 (G J). The Poisson coupling between E_xx and the
+// cross-section strains, which a linear cross-section cannot represent and which makes the
+// naive continuum element too stiff in bending by (1 - nu) / ((1 + nu)(1 - 2 nu)), is dropped.
+// Every strain is a sum of dot products of vectors linear in the coordinates, so forces and
+// the analytic tangent follow from one generic kernel.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace flexmbd {
+
+using Vec24 = Eigen::Matrix<double, 24, 1>;
+using Mat24 = Eigen::Matrix<double, 24, 24>;
+
+struct BeamSection {
+  double EA = 1, EIy = 1, EIz = 1, GJ = 1, kGA = 1, GA = 1;
+};
+
+class BeamElement {
+ public:
+  BeamElement(double L, const BeamSection& s);
+
+  double energy(const Vec24& e) const;
+  // Adds -dU/de to Q and, when K is not null, c * d2U/de2 to K.
+  void addForce(const Vec24& e, Vec24& Q, Mat24* K, double c) const;
+  double length() const { return L_; }
+
+ private:
+  // One strain s = sum_k (u_k . v_k) + s0 with u_k = sum_i a[k][i] n_i, v_k = sum_i b[k][i] n_i
+  // over the 8 nodal vectors n_i, weighted in the energy by w k s^2 / 2.
+  struct Term {
+    int products = 1;
+    double a[2][8] = {}, b[2][8] = {};
+    double s0 = 0.0, weight = 0.0;
+  };
+  double L_;
+  std::vector<Term> terms_;
+};
+
+}  // namespace flexmbd

@@ -1,0 +1,141 @@
+// The fully parameterized ANCF beam (elastic line approach) against its own energy (finite
+// differences), Euler-Bernoulli statics of a thin beam with nu = 0.3 (no Poisson locking),
+// the elastica, and the cantilever frequencies.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include "analysis/initial_conditions.h"
+#include "bodies/ancf/beam_element.h"
+#include "support/fixture.h"
+
+namespace flexmbd {
+namespace {
+
+// Steel bar, 0.01 m square, L = 1 m (L/h = 100), nu = 0.3: EI = 166.67 N m^2.
+const double kEI = 2e11 * 1e-8 / 12;
+
+std::string cantilever(int elements, const std::string& forces, const std::string& solver) {
+  return R"J({"gravity": [0, 0, 0],
+    "bodies": [{"name": "bar", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
+      "section": {"shape": "rectangle", "width": 0.01, "height": 0.01},
+      "material": {"density": 7800, "youngs_modulus": 2e11, "poisson_ratio": 0.3},
+      "formulation": {"type": "ancf-beam", "elements": )J" + std::to_string(elements) + R"J(}}],
+    "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "bar", "s": 0}, "b": {"body": "ground"}}],
+    "forces": [)J" + forces + R"J(],
+    "sensors": [{"name": "tip", "type": "position", "at": {"body": "bar", "s": 1}}],
+    "solver": )J" + solver + "}";
+}
+
+Vec3 staticTip(int elements, double load) {
+  auto sim = test::build(cantilever(elements,
+      R"J({"name": "p", "type": "point_force", "at": {"body": "bar", "s": 1}, "direction": [0, 0, -1], "value": )J" +
+          std::to_string(load) + "}",
+      R"J({"analysis": "static", "load_steps": 10})J"));
+  std::vector<double> last;
+  const RunResult r = sim->run([&](double, const std::vector<double>& v) { last = v; });
+  EXPECT_EQ(r.status, "ok") << r.error;
+  return Vec3(last[0], last[1], last[2]);
+}
+
+TEST(AncfBeam, ElasticForceIsMinusTheEnergyGradientAndTheTangentItsHessian) {
+  // Reference: central differences of the element's own strain energy and force.
+  BeamSection sec{2e7, 160, 170, 130, 6e6, 7e6};
+  const BeamElement el(0.25, sec);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vec24 e;
+  e << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.25, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  for (int i = 0; i < 24; ++i) e[i] += 0.05 * u(rng);
+  Vec24 Q = Vec24::Zero();
+  Mat24 K = Mat24::Zero();
+  el.addForce(e, Q, &K, 1.0);
+  Vec24 grad;
+  Mat24 hess;
+  const double h = 1e-6;
+  for (int j = 0; j < 24; ++j) {
+    Vec24 ep = e, em = e;
+    ep[j] += h, em[j] -= h;
+    grad[j] = (el.energy(ep) - el.energy(em)) / (2 * h);
+    Vec24 Qp = Vec24::Zero(), Qm = Vec24::Zero();
+    el.addForce(ep, Qp, nullptr, 1.0);
+    el.addForce(em, Qm, nullptr, 1.0);
+    hess.col(j) = -(Qp - Qm) / (2 * h);
+  }
+  EXPECT_LT(test::relError(-Q, grad), 1e-6);
+  EXPECT_LT(test::relError(K, hess), 1e-6);
+  // Rigid motion stores no energy: a rotated, translated reference element.
+  const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  Vec24 r;
+  r << Vec3(1, 2, 3), R.col(0), R.col(1), R.col(2), Vec3(1, 2, 3) + 0.25 * R.col(0), R.col(0),
+      R.col(1), R.col(2);
+  EXPECT_NEAR(el.energy(r), 0.0, 1e-18);
+}
+
+TEST(AncfBeam, SystemJacobiansWithJointsForcesAndARigidBody) {
+  auto sim = test::build(R"J({"bodies": [
+      {"name": "b", "type": "beam", "from": [0, 0, 0], "to": [1, 0.2, 0], "up": [0, 0, 1],
+       "section": {"shape": "rectangle", "width": 0.03, "height": 0.02},
+       "material": {"density": 7800, "youngs_modulus": 1e8, "poisson_ratio": 0.3},
+       "formulation": {"type": "ancf-beam", "elements": 2}},
+      {"name": "box", "type": "rigid", "mass": 0.5, "inertia": [0.01, 0.02, 0.03], "position": [1.2, 0.2, 0]}],
+    "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "b", "s": 0}, "b": {"body": "ground"}},
+               {"name": "weld", "type": "fixed", "a": {"body": "box"}, "b": {"body": "b", "s": 1}},
+               {"name": "hinge", "type": "revolute", "axis": [0, 1, 1], "a": {"body": "b", "s": 0.5}, "b": {"body": "ground"}}],
+    "forces": [{"name": "f", "type": "point_force", "at": {"body": "b", "s": 0.3}, "direction": [0, 1, 1], "value": "3*t"},
+               {"name": "m", "type": "torque", "at": {"body": "b", "s": 0.8}, "axis": [0, 1, 0.2], "value": 2}]})J");
+  test::checkSystemJacobians(sim->system(), 0.02);
+}
+
+TEST(AncfBeam, ThinBeamWithPoissonRatioBendsWithStiffnessEI) {
+  // Reference: Euler-Bernoulli, tip deflection P L^3 / (3 EI) for a small tip load, L/h = 100,
+  // nu = 0.3. A continuum element with linear cross-section and the full 3D law would give
+  // EI (1 - nu) / ((1 + nu)(1 - 2 nu)) = 1.35 EI here (Poisson locking); the elastic line
+  // approach gives EI, with the mesh converging from below (shear 3e-5 of it is negligible).
+  const double P = 0.1, exact = P / (3 * kEI);
+  double previous = 0;
+  for (int ne : {4, 16, 64}) {
+    const double d = -staticTip(ne, P).z();
+    EXPECT_GT(d, previous);
+    EXPECT_LT(d, exact * (1 + 1e-4));
+    previous = d;
+  }
+  EXPECT_NEAR(previous / exact, 1.0, 1e-4);
+}
+
+TEST(AncfBeam, LargeDeflectionCantileverMatchesTheElastica) {
+  // Reference: Mattiasson (1981), PL^2/EI = 2: tip at (1 - 0.16064, -0.49346) L.
+  const Vec3 tip = staticTip(32, 2 * kEI);
+  EXPECT_NEAR(tip.x(), 1 - 0.16064, 5e-5);
+  EXPECT_NEAR(tip.z(), -0.49346, 5e-5);
+}
+
+TEST(AncfBeam, CantileverFrequenciesMatchEulerBernoulli) {
+  // Reference: w_1 = 1.875104^2 sqrt(EI / (rho A L^4)) (Euler-Bernoulli). Rotary inertia and
+  // shear (Timoshenko) lower it by ~1e-4 at L/h = 100; the mesh error raises it (16
+  // elements: +5e-4, the same stiffening the static test shows at coarse meshes).
+  auto sim = test::build(cantilever(32, "", "{}"));
+  MultibodySystem& sys = sim->system();
+  State s;
+  consistentInitialConditions(sys, s, "klu");
+  const int n = sys.numCoordinates(), m = sys.numConstraints();
+  sys.evaluate(0, s.q, VecX::Zero(n));
+  sys.assembleKkt(VecX::Zero(n), s.lambda, {0, 1, 0, 1});
+  const MatX K = MatX(sys.kkt()).topLeftCorner(n, n);
+  sys.assembleKkt(VecX::Zero(n), s.lambda, {1, 0, 0, 1});
+  const MatX A = MatX(sys.kkt());
+  Eigen::ColPivHouseholderQR<MatX> qr(MatX(A.bottomLeftCorner(m, n)).transpose());
+  const MatX N = MatX(qr.householderQ()).rightCols(n - qr.rank());
+  const MatX Kr = N.transpose() * K * N, Mr = N.transpose() * A.topLeftCorner(n, n) * N;
+  Eigen::GeneralizedSelfAdjointEigenSolver<MatX> es(0.5 * (Kr + Kr.transpose()), 0.5 * (Mr + Mr.transpose()));
+  const double w1 = std::sqrt(es.eigenvalues()[0]);
+  const double ratio = w1 / (1.875104 * 1.875104 * std::sqrt(kEI / (7800 * 1e-4)));
+  EXPECT_NEAR(ratio, 1.0, 2e-4);
+}
+
+}  // namespace
+}  // namespace flexmbd
