@@ -118,6 +118,33 @@ TEST(Models, SeedFlexibleCantileverAgreesUnderBothIntegrators) {
   EXPECT_LT(diff, 1e-5);
 }
 
+// Deepest point of the tip in the first swing (t <= 0.8 s): (z, t).
+std::pair<double, double> firstDip(const std::vector<std::vector<double>>& rows) {
+  std::pair<double, double> dip{0.0, 0.0};
+  for (const auto& r : rows)
+    if (r[0] <= 0.8 && r[3] < dip.first) dip = {r[3], r[0]};
+  return dip;
+}
+
+TEST(Models, SeedSceneWithThreeAncfBeamElementsIsNotLocked) {
+  // Reference: a converged mesh of the same formulation (24 elements): the first dip of the
+  // tip is 0.337 m at 0.405 s. Three fully parameterized elements (Le/h = 134) reach it
+  // within 5 % (they reached 0.254 m, 25 % short, before the nodal shear and cross-section
+  // integration); the cable formulation converges to the same dip.
+  const std::vector<std::pair<std::string, std::string>> beam = {
+      {"bodies.beam.formulation.type", "\"ancf-beam\""}, {"solver.t_end", "0.6"}};
+  auto fine = beam;
+  fine.push_back({"bodies.beam.formulation.elements", "24"});
+  const auto ref = firstDip(rowsOf("seed-flexible-cantilever.json", fine));
+  const auto coarse = firstDip(rowsOf("seed-flexible-cantilever.json", beam));
+  auto cable = firstDip(rowsOf("seed-flexible-cantilever.json",
+                               {{"bodies.beam.formulation.elements", "24"}, {"solver.t_end", "0.6"}}));
+  EXPECT_NEAR(ref.first, -0.337, 2e-3);
+  EXPECT_NEAR(coarse.first / ref.first, 1.0, 0.05);
+  EXPECT_NEAR(cable.first, ref.first, 2e-3);
+  EXPECT_NEAR(cable.second, ref.second, 5e-3);
+}
+
 TEST(Models, FlexiblePendulumConservesEnergy) {
   // Reference: exact conservation (undamped, no external work); HHT's numerical damping acts
   // on the stiff axial and bending modes and leaves the swing's energy within 1e-5 of its

@@ -8,8 +8,13 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-// Gauss-Legendre points and weights on [0, 1] for n = 2..5.
+// Gauss-Legendre points and weights on [0, 1] for n = 2..5;
+// n = 0: the two end points (Lobatto / trapezoid), where the directors are nodal values.
 void gauss(int n, double* x, double* w) {
+  if (n == 0) {
+    x[0] = 0, x[1] = 1, w[0] = w[1] = 0.5;
+    return;
+  }
   static const double p[6][5] = {{}, {}, {-0.5773502691896258, 0.5773502691896258},
                                  {-0.7745966692414834, 0.0, 0.7745966692414834},
                                  {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526},
@@ -57,7 +62,7 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
   // Adds the term c_0 u_0.v_0 (+ c_1 u_1.v_1) + s0 at each of n Gauss points.
   auto add = [&](int n, double k, double s0, auto&& fill) {
     gauss(n, x, w);
-    for (int g = 0; g < n; ++g) {
+    for (int g = 0; g < (n == 0 ? 2 : n); ++g) {
       const Interp f = interpolation(x[g], L);
       Term t;
       t.s0 = s0;
@@ -79,13 +84,15 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
     copy(f.d2x, t.a[0], 0.5), copy(f.d1, t.b[0]);
     copy(f.d1x, t.a[1], -0.5), copy(f.d2, t.b[1]);
   });
-  // Shear, reduced integration (3 points).
-  add(3, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d1, t.b[0]); });
-  add(3, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d2, t.b[0]); });
-  // Cross-section stretch and distortion (2 points).
-  add(2, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0], 0.5), copy(f.d1, t.b[0]); });
-  add(2, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d2, t.a[0], 0.5), copy(f.d2, t.b[0]); });
-  add(2, sec.GA, 0.0, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0]), copy(f.d2, t.b[0]); });
+  // Shear and cross-section strains at the two nodes only (Lobatto), where the directors are
+  // nodal values: inside an element the linearly interpolated directors shrink and lag the
+  // cubic centreline under large rotations, and penalizing that locks (shear and thickness
+  // locking: a 3-element seed cantilever came out 20 % too stiff with 3 Gauss points).
+  add(0, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d1, t.b[0]); });
+  add(0, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d2, t.b[0]); });
+  add(0, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0], 0.5), copy(f.d1, t.b[0]); });
+  add(0, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d2, t.a[0], 0.5), copy(f.d2, t.b[0]); });
+  add(0, sec.GA, 0.0, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0]), copy(f.d2, t.b[0]); });
 }
 
 double BeamElement::energy(const Vec24& e) const {

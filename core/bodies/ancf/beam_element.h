@@ -2,13 +2,16 @@
 // (24 coordinates; Shabana & Yakoub 2001). The centreline r(x) is cubic Hermite in (r, r_x);
 // the cross-section directors d1 = r_y (width) and d2 = r_z (height) are linear in x.
 //
-// Locking remedy: the elastic line approach (Gerstmayr & Shabana 2006). Axial strain and
-// the two bending curvatures come from the centreline,
+// Locking remedies: the elastic line approach (Gerstmayr & Shabana 2006) against Poisson
+// locking, and nodal (Lobatto) integration of the shear and cross-section strains against
+// shear and thickness locking. Axial strain and the two bending curvatures come from the
+// centreline,
 //   eps = (r_x.r_x - 1) / 2,   kappa_1 = r_xx . d1,   kappa_2 = r_xx . d2,
 // with stiffnesses EA, E Iz, E Iy; the remaining Green-Lagrange components are evaluated on
 // the centreline, where the deformation gradient is exactly [r_x, r_y, r_z]:
-//   shear 2 E_xy = r_x.d1, 2 E_xz = r_x.d2 (k G A, reduced 3-point integration),
+//   shear 2 E_xy = r_x.d1, 2 E_xz = r_x.d2 (k G A),
 //   cross-section E_yy = (d1.d1 - 1)/2, E_zz = (d2.d2 - 1)/2 (E A), 2 E_yz = d1.d2 (G A),
+// these at the two nodes only,
 // and torsion tau = (d2_x.d1 - d1_x.d2) / 2 (G J). The Poisson coupling between E_xx and the
 // cross-section strains, which a linear cross-section cannot represent and which makes the
 // naive continuum element too stiff in bending by (1 - nu) / ((1 + nu)(1 - 2 nu)), is dropped.

@@ -94,24 +94,19 @@ TEST(AncfBeam, SystemJacobiansWithJointsForcesAndARigidBody) {
 TEST(AncfBeam, ThinBeamWithPoissonRatioBendsWithStiffnessEI) {
   // Reference: Euler-Bernoulli, tip deflection P L^3 / (3 EI) for a small tip load, L/h = 100,
   // nu = 0.3. A continuum element with linear cross-section and the full 3D law would give
-  // EI (1 - nu) / ((1 + nu)(1 - 2 nu)) = 1.35 EI here (Poisson locking); the elastic line
-  // approach gives EI, with the mesh converging from below (shear 3e-5 of it is negligible).
+  // EI (1 - nu) / ((1 + nu)(1 - 2 nu)) = 1.35 EI here (Poisson locking), and shear locking
+  // stiffens coarse meshes further; the elastic line approach with nodal shear gives EI
+  // already on 4 elements (cubic centreline: exact for a tip load; shear adds 1e-4 of it).
   const double P = 0.1, exact = P / (3 * kEI);
-  double previous = 0;
-  for (int ne : {4, 16, 64}) {
-    const double d = -staticTip(ne, P).z();
-    EXPECT_GT(d, previous);
-    EXPECT_LT(d, exact * (1 + 1e-4));
-    previous = d;
-  }
-  EXPECT_NEAR(previous / exact, 1.0, 1e-4);
+  for (int ne : {4, 16, 64}) EXPECT_NEAR(-staticTip(ne, P).z() / exact, 1.0, 1e-6) << ne;
 }
 
 TEST(AncfBeam, LargeDeflectionCantileverMatchesTheElastica) {
-  // Reference: Mattiasson (1981), PL^2/EI = 2: tip at (1 - 0.16064, -0.49346) L.
-  const Vec3 tip = staticTip(32, 2 * kEI);
-  EXPECT_NEAR(tip.x(), 1 - 0.16064, 5e-5);
-  EXPECT_NEAR(tip.z(), -0.49346, 5e-5);
+  // Reference: Mattiasson (1981), PL^2/EI = 2: tip at (1 - 0.16064, -0.49346) L; the mesh
+  // converges from the soft side (32 elements: 3.5e-4 L, 64: 5.5e-5 L).
+  const Vec3 tip = staticTip(64, 2 * kEI);
+  EXPECT_NEAR(tip.x(), 1 - 0.16064, 1e-4);
+  EXPECT_NEAR(tip.z(), -0.49346, 1e-4);
 }
 
 TEST(AncfBeam, CantileverFrequenciesMatchEulerBernoulli) {
