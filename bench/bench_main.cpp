@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "analysis/initial_conditions.h"
+#include "bodies/ancf/beam_element.h"
 #include "bodies/ancf/cable_element.h"
 #include "io/model_io.h"
 #include "simulation.h"
@@ -87,6 +88,24 @@ void cableElementForce(benchmark::State& st) {
   }
 }
 
+// The same for the fully parameterized beam element (24 coordinates).
+void beamElementForce(benchmark::State& st) {
+  const BeamElement el(1.0 / 64, BeamSection{2e7, 166.67, 166.67, 280, 6.4e6, 7.7e6});
+  Vec24 e;
+  e << 0, 0, 0, 1, 0, 0.1, 0, 1, 0, -0.1, 0, 1, 1.0 / 64, 0, 0.001, 0.99, 0.01, 0.12, 0, 1, 0.01,
+      -0.12, 0, 0.99;
+  const bool with_k = st.range(0) == 1;
+  Vec24 Q;
+  Mat24 K;
+  for (auto _ : st) {
+    Q.setZero();
+    K.setZero();
+    el.addForce(e, Q, with_k ? &K : nullptr, 1.0);
+    benchmark::DoNotOptimize(Q.data());
+    benchmark::DoNotOptimize(K.data());
+  }
+}
+
 }  // namespace
 }  // namespace flexmbd
 
@@ -101,6 +120,8 @@ int registerScenes() {
           ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("cable-element/force", flexmbd::cableElementForce)->Arg(0);
   benchmark::RegisterBenchmark("cable-element/force+tangent", flexmbd::cableElementForce)->Arg(1);
+  benchmark::RegisterBenchmark("beam-element/force", flexmbd::beamElementForce)->Arg(0);
+  benchmark::RegisterBenchmark("beam-element/force+tangent", flexmbd::beamElementForce)->Arg(1);
   benchmark::RegisterBenchmark("cable-cantilever/hht", flexmbd::stepCable)
       ->Arg(64)->Arg(256)->Arg(1024)
       ->Unit(benchmark::kMicrosecond);

@@ -1,5 +1,7 @@
 #include "bodies/ancf/beam_element.h"
 
+#include <algorithm>
+
 #include "bodies/ancf/hermite.h"
 
 namespace flexmbd {
@@ -68,6 +70,9 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
       t.s0 = s0;
       t.weight = w[g] * L * k;
       fill(f, t);
+      for (int i = 0; i < 8; ++i)
+        if (t.a[0][i] != 0.0 || t.b[0][i] != 0.0 || t.a[1][i] != 0.0 || t.b[1][i] != 0.0)
+          t.used[t.n_used++] = i;
       terms_.push_back(t);
     }
   };
@@ -108,20 +113,25 @@ double BeamElement::energy(const Vec24& e) const {
 void BeamElement::addForce(const Vec24& e, Vec24& Q, Mat24* K, double c) const {
   Eigen::Matrix<double, 3, 8> g;
   for (const Term& t : terms_) {
-    // s and ds/dn_i = sum_k a_ki v_k + b_ki u_k.
+    // s and ds/dn_i = sum_k a_ki v_k + b_ki u_k, over the nodal vectors the term uses.
     double s = t.s0;
-    g.setZero();
     for (int k = 0; k < t.products; ++k) {
       const Vec3 u = combine(t.a[k], e), v = combine(t.b[k], e);
       s += u.dot(v);
-      for (int i = 0; i < 8; ++i) g.col(i) += t.a[k][i] * v + t.b[k][i] * u;
+      for (int m = 0; m < t.n_used; ++m) {
+        const int i = t.used[m];
+        if (k == 0) g.col(i).setZero();
+        g.col(i) += t.a[k][i] * v + t.b[k][i] * u;
+      }
     }
-    for (int i = 0; i < 8; ++i) Q.segment<3>(3 * i) -= t.weight * s * g.col(i);
+    for (int m = 0; m < t.n_used; ++m)
+      Q.segment<3>(3 * t.used[m]) -= t.weight * s * g.col(t.used[m]);
     if (!K) continue;
     // d2(w s^2 / 2) = w (g g^T + s d2s), d2s/dn_i dn_j = sum_k (a_ki b_kj + b_ki a_kj) I.
     const double cw = c * t.weight;
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i <= j; ++i) {
+    for (int mj = 0; mj < t.n_used; ++mj)
+      for (int mi = 0; mi <= mj; ++mi) {
+        const int i = std::min(t.used[mi], t.used[mj]), j = std::max(t.used[mi], t.used[mj]);
         double h = 0;
         for (int k = 0; k < t.products; ++k) h += t.a[k][i] * t.b[k][j] + t.b[k][i] * t.a[k][j];
         auto B = K->block<3, 3>(3 * i, 3 * j);

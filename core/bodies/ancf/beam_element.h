@@ -48,6 +48,7 @@ class BeamElement {
     int products = 1;
     double a[2][8] = {}, b[2][8] = {};
     double s0 = 0.0, weight = 0.0;
+    int used[8] = {}, n_used = 0;  // the nodal vectors the strain depends on
   };
   double L_;
   std::vector<Term> terms_;
