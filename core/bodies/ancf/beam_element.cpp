@@ -50,13 +50,6 @@ Interp interpolation(double xi, double L) {
   return f;
 }
 
-Vec3 combine(const double* c, const Vec24& e) {
-  Vec3 v = Vec3::Zero();
-  for (int i = 0; i < 8; ++i)
-    if (c[i] != 0.0) v += c[i] * e.segment<3>(3 * i);
-  return v;
-}
-
 }  // namespace
 
 BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
@@ -70,10 +63,7 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
       t.s0 = s0;
       t.weight = w[g] * L * k;
       fill(f, t);
-      for (int i = 0; i < 8; ++i)
-        if (t.a[0][i] != 0.0 || t.b[0][i] != 0.0 || t.a[1][i] != 0.0 || t.b[1][i] != 0.0)
-          t.used[t.n_used++] = i;
-      terms_.push_back(t);
+      kernel_.add(t);
     }
   };
   auto copy = [](const double* from, double* to, double c = 1.0) {
@@ -98,51 +88,6 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
   add(0, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0], 0.5), copy(f.d1, t.b[0]); });
   add(0, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d2, t.a[0], 0.5), copy(f.d2, t.b[0]); });
   add(0, sec.GA, 0.0, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0]), copy(f.d2, t.b[0]); });
-}
-
-double BeamElement::energy(const Vec24& e) const {
-  double U = 0;
-  for (const Term& t : terms_) {
-    double s = t.s0;
-    for (int k = 0; k < t.products; ++k) s += combine(t.a[k], e).dot(combine(t.b[k], e));
-    U += 0.5 * t.weight * s * s;
-  }
-  return U;
-}
-
-void BeamElement::addForce(const Vec24& e, Vec24& Q, Mat24* K, double c) const {
-  Eigen::Matrix<double, 3, 8> g;
-  for (const Term& t : terms_) {
-    // s and ds/dn_i = sum_k a_ki v_k + b_ki u_k, over the nodal vectors the term uses.
-    double s = t.s0;
-    for (int k = 0; k < t.products; ++k) {
-      const Vec3 u = combine(t.a[k], e), v = combine(t.b[k], e);
-      s += u.dot(v);
-      for (int m = 0; m < t.n_used; ++m) {
-        const int i = t.used[m];
-        if (k == 0) g.col(i).setZero();
-        g.col(i) += t.a[k][i] * v + t.b[k][i] * u;
-      }
-    }
-    for (int m = 0; m < t.n_used; ++m)
-      Q.segment<3>(3 * t.used[m]) -= t.weight * s * g.col(t.used[m]);
-    if (!K) continue;
-    // d2(w s^2 / 2) = w (g g^T + s d2s), d2s/dn_i dn_j = sum_k (a_ki b_kj + b_ki a_kj) I.
-    const double cw = c * t.weight;
-    for (int mj = 0; mj < t.n_used; ++mj)
-      for (int mi = 0; mi <= mj; ++mi) {
-        const int i = std::min(t.used[mi], t.used[mj]), j = std::max(t.used[mi], t.used[mj]);
-        double h = 0;
-        for (int k = 0; k < t.products; ++k) h += t.a[k][i] * t.b[k][j] + t.b[k][i] * t.a[k][j];
-        auto B = K->block<3, 3>(3 * i, 3 * j);
-        B.noalias() += cw * g.col(i) * g.col(j).transpose();
-        if (h != 0.0) B.diagonal().array() += cw * s * h;
-      }
-  }
-  if (K)
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < j; ++i)
-        K->block<3, 3>(3 * j, 3 * i) = K->block<3, 3>(3 * i, 3 * j).transpose();
 }
 
 }  // namespace flexmbd

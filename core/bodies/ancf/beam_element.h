@@ -16,12 +16,14 @@
 // cross-section strains, which a linear cross-section cannot represent and which makes the
 // naive continuum element too stiff in bending by (1 - nu) / ((1 + nu)(1 - 2 nu)), is dropped.
 // Every strain is a sum of dot products of vectors linear in the coordinates, so forces and
-// the analytic tangent follow from one generic kernel.
+// the analytic tangent follow from one generic kernel (strain_kernel.h).
 #pragma once
 
 #include <vector>
 
 #include <Eigen/Dense>
+
+#include "bodies/ancf/strain_kernel.h"
 
 namespace flexmbd {
 
@@ -36,22 +38,17 @@ class BeamElement {
  public:
   BeamElement(double L, const BeamSection& s);
 
-  double energy(const Vec24& e) const;
-  // Adds -dU/de to Q and, when K is not null, c * d2U/de2 to K.
-  void addForce(const Vec24& e, Vec24& Q, Mat24* K, double c) const;
+  double energy(const Vec24& e) const { return kernel_.energy(e); }
+  // Adds -dU/de to Q and, when K is not null, c * d2U/de2 to K (K symmetric on entry).
+  void addForce(const Vec24& e, Vec24& Q, Mat24* K, double c) const {
+    kernel_.addForce(e, Q, K, c);
+  }
   double length() const { return L_; }
 
  private:
-  // One strain s = sum_k (u_k . v_k) + s0 with u_k = sum_i a[k][i] n_i, v_k = sum_i b[k][i] n_i
-  // over the 8 nodal vectors n_i, weighted in the energy by w k s^2 / 2.
-  struct Term {
-    int products = 1;
-    double a[2][8] = {}, b[2][8] = {};
-    double s0 = 0.0, weight = 0.0;
-    int used[8] = {}, n_used = 0;  // the nodal vectors the strain depends on
-  };
+  using Term = StrainKernel<8>::Term;
   double L_;
-  std::vector<Term> terms_;
+  StrainKernel<8> kernel_;
 };
 
 }  // namespace flexmbd
