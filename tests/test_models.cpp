@@ -29,10 +29,14 @@ class EveryModel : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryModel, RunsWithBothIntegratorsAndKeepsConstraints) {
   // HHT at the model's own step for 0.3 s; the explicit ABM at a hundredth of it for 0.02 s
-  // (flexible scenes are stiff). Static models run as they are.
-  const bool is_static = test::readModel(GetParam()).find("\"static\"") != std::string::npos;
+  // (flexible scenes are stiff), except on fully parameterized ANCF beams and plates, whose
+  // cross-section (thickness) modes would need h < 1e-9 s. Static models run as they are.
+  const std::string text = test::readModel(GetParam());
+  const bool is_static = text.find("\"static\"") != std::string::npos;
+  const bool very_stiff = text.find("ancf-plate") != std::string::npos ||
+                          text.find("\"ancf-beam\"") != std::string::npos;
   for (const char* integrator : {"hht", "abm-pece"}) {
-    if (is_static && std::string(integrator) == "abm-pece") continue;
+    if ((is_static || very_stiff) && std::string(integrator) == "abm-pece") continue;
     std::string json = test::readModel(GetParam());
     spec::Model m;
     ASSERT_TRUE(io::parseModel(json, m).empty());
@@ -67,7 +71,7 @@ TEST(Models, TheFourFoundationScenesArePresent) {
   const auto files = modelFiles();
   for (const char* m : {"pendulum.json", "double-pendulum.json", "slider-crank.json",
                         "spatial-fourbar.json", "seed-flexible-cantilever.json",
-                        "flexible-pendulum.json", "static-cantilever.json"})
+                        "flexible-pendulum.json", "static-cantilever.json", "plate-pendulum.json"})
     EXPECT_NE(std::find(files.begin(), files.end(), m), files.end()) << m;
 }
 
@@ -159,6 +163,19 @@ TEST(Models, FlexiblePendulumConservesEnergy) {
   EXPECT_GT(k_max, 0.4);
   EXPECT_LT(e_max / k_max, 1e-5);
   EXPECT_LT(c_max, 1e-9);
+}
+
+TEST(Models, PlatePendulumSwingsAndKeepsItsEnergy) {
+  // Reference: exact conservation (undamped): HHT keeps the total energy within 1e-4 of the
+  // 1.03 J released; the far edge swings through the bottom (z < -0.25 m).
+  const auto rows = rowsOf("plate-pendulum.json", {{"solver.t_end", "0.5"}});
+  double e_max = 0, z_min = 0;
+  for (const auto& r : rows) {
+    e_max = std::max(e_max, std::abs(r[10]));
+    z_min = std::min(z_min, r[3]);
+  }
+  EXPECT_LT(z_min, -0.25);
+  EXPECT_LT(e_max, 1e-4);
 }
 
 TEST(Models, StaticCantileverMatchesTheTabulatedElastica) {

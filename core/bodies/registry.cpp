@@ -4,6 +4,7 @@
 
 #include "bodies/ancf/ancf_beam.h"
 #include "bodies/ancf/ancf_cable.h"
+#include "bodies/ancf/ancf_plate.h"
 #include "bodies/rigid/rigid_body.h"
 #include "math/euler.h"
 
@@ -149,6 +150,30 @@ std::unique_ptr<Body> makeAncfBeam(const spec::Body& b) {
   return std::make_unique<AncfBeam>(b.name, d);
 }
 
+// A plate as 4-node ANCF plate elements (elements_uv along u and v).
+std::unique_ptr<Body> makeAncfPlate(const spec::Body& b, std::vector<spec::Issue>& errors) {
+  const Vec3 u = vec(b.u), v = vec(b.v);
+  if (std::abs(u.normalized().dot(v.normalized())) > 1e-9) {
+    errors.push_back({b.path + ".v", "an ancf-plate needs u and v perpendicular"});
+    return nullptr;
+  }
+  PlateData d;
+  d.origin = vec(b.origin);
+  d.u = u;
+  d.v = v;
+  d.nu = b.formulation.elements_uv[0];
+  d.nv = b.formulation.elements_uv[1];
+  d.thickness = b.thickness;
+  d.density = b.material.density;
+  d.E = b.material.youngs_modulus;
+  d.nu_poisson = b.material.poisson_ratio;
+  d.alpha = b.material.damping.mass_proportional;
+  d.beta = b.material.damping.stiffness_proportional;
+  d.v0 = vec(b.velocity);
+  d.omega0 = vec(b.angular_velocity);
+  return std::make_unique<AncfPlate>(b.name, d);
+}
+
 }  // namespace
 
 Mat3 referenceFrame(const spec::Body& b) {
@@ -171,9 +196,11 @@ std::unique_ptr<Body> makeBody(const spec::Body& b, std::vector<spec::Issue>& er
   if (b.formulation.type == "rigid") return makeRigidContinuum(b);
   if (b.type == spec::BodyType::Beam && b.formulation.type == "ancf-cable") return makeCable(b);
   if (b.type == spec::BodyType::Beam && b.formulation.type == "ancf-beam") return makeAncfBeam(b);
+  if (b.type == spec::BodyType::Plate && b.formulation.type == "ancf-plate")
+    return makeAncfPlate(b, errors);
   errors.push_back({b.path + ".formulation.type",
                     "formulation '" + b.formulation.type +
-                        "' is not available yet (rigid, ancf-cable, ancf-beam)"});
+                        "' is not available yet (rigid, ancf-cable, ancf-beam, ancf-plate)"});
   return nullptr;
 }
 

@@ -1,0 +1,73 @@
+// 4-node ANCF plate (the seed's 48-coordinate plate): a grid of (nu + 1) x (nv + 1) nodes with
+// [r, r_x, r_y, r_z] (12 per node), elements from plate_element.h. Constant mass matrix with
+// the director's rotary inertia, gravity on the mid-surface, Rayleigh damping
+// -(alpha M + beta K) v. Markers at uv: mid-surface position and a frame that is a constant
+// combination of [r_x, r_y, r_z], all linear in the coordinates.
+#pragma once
+
+#include <vector>
+
+#include "bodies/ancf/plate_element.h"
+#include "bodies/formulation.h"
+
+namespace flexmbd {
+
+struct PlateData {
+  Vec3 origin = Vec3::Zero(), u = Vec3::UnitX(), v = Vec3::UnitY();  // u and v orthogonal
+  int nu = 2, nv = 2;
+  double thickness = 0.01, density = 1.0, E = 1.0, nu_poisson = 0.3;
+  double alpha = 0.0, beta = 0.0;
+  Vec3 v0 = Vec3::Zero(), omega0 = Vec3::Zero();
+};
+
+class AncfPlate final : public Body {
+ public:
+  AncfPlate(std::string name, const PlateData& d);
+
+  int size() const override { return 12 * (d_.nu + 1) * (d_.nv + 1); }
+  std::string formulation() const override { return "ancf-plate"; }
+  bool shearableFrame() const override { return true; }
+  void initialState(RefVec q, RefVec v) const override;
+  int addMarker(const MarkerSpec& m) override;
+  const std::vector<int>& markerCoordinates(int marker) const override;
+
+  void kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec& v, Vec3& x,
+                  RefMat J, RefMat Jv) const override;
+  void addKinematicsHessian(Quantity, int, const CRefVec&, const Vec3&, RefMat) const override {}
+  void angularJacobian(int marker, const CRefVec& q, RefMat Jw) const override;
+  void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
+
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
+  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const override;
+  std::vector<std::vector<int>> matrixBlocks() const override { return element_coords_; }
+  void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
+                          double cM, double cK, double cC,
+                          std::vector<MatX>& blocks) const override;
+
+  double kineticEnergy(const CRefVec& q, const CRefVec& v) const override;
+  double potentialEnergy(const CRefVec& q, const Vec3& g) const override;
+  double strainEnergy(const CRefVec& q) const override;
+
+ private:
+  struct Marker {
+    int element;
+    double xi, eta;
+    Mat3 C;  // marker frame in the reference directors
+  };
+  Vec48 gather(const CRefVec& x, int e) const;
+  void scatterAdd(const Vec48& f, int e, RefVec out) const;
+  // Weights of the 16 nodal vectors for the position (-1) or director c (0 r_x, 1 r_y, 2 r_z).
+  void directorWeights(int c, double xi, double eta, double w[16]) const;
+  void weights(Quantity what, const Marker& mk, double w[16]) const;
+
+  PlateData d_;
+  Mat3 frame_;
+  double dx_, dy_;
+  PlateElement elem_;
+  Eigen::Matrix<double, 16, 16> m_;
+  Eigen::Matrix<double, 16, 1> gravity_;
+  std::vector<Marker> markers_;
+  std::vector<std::vector<int>> element_coords_;
+};
+
+}  // namespace flexmbd

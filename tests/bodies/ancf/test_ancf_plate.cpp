@@ -1,0 +1,157 @@
+// The 4-node ANCF plate against exact interpolation of rigid and quadratic fields, its own
+// energy (finite differences), and Kirchhoff plate theory for a simply supported square
+// plate (first natural frequency and centre deflection under its own weight).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include "analysis/initial_conditions.h"
+#include "bodies/ancf/adini.h"
+#include "bodies/ancf/plate_element.h"
+#include "support/fixture.h"
+
+namespace flexmbd {
+namespace {
+
+// Nodal vectors of a field r(x, y) on an element of sides 2a x 2b centred at the origin.
+template <class F, class Fx, class Fy>
+Vec48 nodal(double a, double b, F r, Fx rx, Fy ry, const Vec3& d) {
+  Vec48 e;
+  for (int c = 0; c < 4; ++c) {
+    const double x = a * adini::cornerXi(c), y = b * adini::cornerEta(c);
+    e.segment<3>(12 * c) = r(x, y);
+    e.segment<3>(12 * c + 3) = rx(x, y);
+    e.segment<3>(12 * c + 6) = ry(x, y);
+    e.segment<3>(12 * c + 9) = d;
+  }
+  return e;
+}
+
+Vec3 interpolate(const Vec48& e, const adini::Derivs w[16], double adini::Derivs::*part) {
+  Vec3 v = Vec3::Zero();
+  for (int k = 0; k < 16; ++k) v += w[k].*part * e.segment<3>(3 * k);
+  return v;
+}
+
+TEST(AncfPlate, AdiniInterpolationIsExactForRigidAndCubicFields) {
+  // Reference: the Adini rectangle contains the complete cubic; a rigidly placed plane and
+  // w = x^3 - 2 x y^2 + y^2 are reproduced with their derivatives.
+  const double a = 0.3, b = 0.2;
+  const Mat3 R = Eigen::AngleAxisd(0.4, Vec3(1, -1, 2).normalized()).toRotationMatrix();
+  const Vec3 o(0.1, 0.2, 0.3);
+  const Vec48 plane = nodal(
+      a, b, [&](double x, double y) { return Vec3(o + x * R.col(0) + y * R.col(1)); },
+      [&](double, double) { return Vec3(R.col(0)); }, [&](double, double) { return Vec3(R.col(1)); },
+      R.col(2));
+  auto w3 = [](double x, double y) { return Vec3(x, y, x * x * x - 2 * x * y * y + y * y); };
+  const Vec48 cubic = nodal(
+      a, b, w3, [](double x, double y) { return Vec3(1, 0, 3 * x * x - 2 * y * y); },
+      [](double x, double y) { return Vec3(0, 1, -4 * x * y + 2 * y); }, Vec3::UnitZ());
+  for (double xi : {-0.7, 0.1, 0.6})
+    for (double eta : {-0.4, 0.3, 0.9}) {
+      adini::Derivs w[16];
+      adini::midSurface(xi, eta, a, b, w);
+      const double x = a * xi, y = b * eta;
+      EXPECT_LT((interpolate(plane, w, &adini::Derivs::v) - (o + x * R.col(0) + y * R.col(1))).norm(), 1e-14);
+      EXPECT_LT((interpolate(plane, w, &adini::Derivs::x) - R.col(0)).norm(), 1e-13);
+      EXPECT_LT(interpolate(plane, w, &adini::Derivs::xy).norm(), 1e-12);
+      EXPECT_NEAR(interpolate(cubic, w, &adini::Derivs::v).z(), w3(x, y).z(), 1e-14);
+      EXPECT_NEAR(interpolate(cubic, w, &adini::Derivs::xx).z(), 6 * x, 1e-12);
+      EXPECT_NEAR(interpolate(cubic, w, &adini::Derivs::yy).z(), -4 * x + 2, 1e-12);
+      EXPECT_NEAR(interpolate(cubic, w, &adini::Derivs::xy).z(), -4 * y, 1e-12);
+    }
+}
+
+TEST(AncfPlate, ElasticForceIsMinusTheEnergyGradientAndTheTangentItsHessian) {
+  const PlateElement el(0.2, 0.3, 0.01, 2e9, 0.3);
+  const Vec48 flat = nodal(
+      0.1, 0.15, [](double x, double y) { return Vec3(x, y, 0); },
+      [](double, double) { return Vec3(1, 0, 0); }, [](double, double) { return Vec3(0, 1, 0); },
+      Vec3::UnitZ());
+  EXPECT_NEAR(el.energy(flat), 0.0, 1e-20);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vec48 e = flat;
+  for (int i = 0; i < 48; ++i) e[i] += 0.03 * u(rng);
+  Vec48 Q = Vec48::Zero();
+  Mat48 K = Mat48::Zero();
+  el.addForce(e, Q, &K, 1.0);
+  Vec48 grad;
+  Mat48 hess;
+  const double h = 1e-6;
+  for (int j = 0; j < 48; ++j) {
+    Vec48 ep = e, em = e;
+    ep[j] += h, em[j] -= h;
+    grad[j] = (el.energy(ep) - el.energy(em)) / (2 * h);
+    Vec48 Qp = Vec48::Zero(), Qm = Vec48::Zero();
+    el.addForce(ep, Qp, nullptr, 1.0);
+    el.addForce(em, Qm, nullptr, 1.0);
+    hess.col(j) = -(Qp - Qm) / (2 * h);
+  }
+  EXPECT_LT(test::relError(-Q, grad), 1e-6);
+  EXPECT_LT(test::relError(K, hess), 1e-6);
+}
+
+// A 1 m steel square plate, 10 mm thick, n x n elements, pinned (spherical) at every
+// boundary node: simply supported in Kirchhoff's sense.
+std::string supportedPlate(int n, const std::string& solver, const std::string& gravity) {
+  std::ostringstream j;
+  j << R"J({"gravity": )J" << gravity << R"J(, "bodies": [{"name": "sheet", "type": "plate",
+      "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "thickness": 0.01,
+      "material": {"density": 7800, "youngs_modulus": 2e11, "poisson_ratio": 0.3},
+      "formulation": {"type": "ancf-plate", "elements": [)J" << n << ", " << n << R"J(]}}], "joints": [)J";
+  int k = 0;
+  for (int i = 0; i <= n; ++i)
+    for (int jj = 0; jj <= n; ++jj) {
+      if (i != 0 && i != n && jj != 0 && jj != n) continue;
+      j << (k ? "," : "") << R"J({"name": "pin)J" << k++ << R"J(", "type": "spherical", "a": {"body": "sheet", "uv": [)J"
+        << static_cast<double>(i) / n << ", " << static_cast<double>(jj) / n << R"J(]}, "b": {"body": "ground"}})J";
+    }
+  j << R"J(], "sensors": [{"name": "c", "type": "position", "at": {"body": "sheet", "uv": [0.5, 0.5]}, "component": "z"}],
+    "solver": )J" << solver << "}";
+  return j.str();
+}
+
+const double kD = 2e11 * 1e-6 / (12 * (1 - 0.09)), kRhoT = 7800 * 0.01;
+
+TEST(AncfPlate, SimplySupportedSquarePlateFirstFrequencyMatchesKirchhoff) {
+  // Reference: Kirchhoff, w_11 = pi^2 (1/a^2 + 1/b^2) sqrt(D / (rho t)) = 302.5 rad/s.
+  auto sim = test::build(supportedPlate(8, "{}", "[0, 0, 0]"));
+  MultibodySystem& sys = sim->system();
+  State s;
+  consistentInitialConditions(sys, s, "klu");
+  const int n = sys.numCoordinates(), m = sys.numConstraints();
+  sys.evaluate(0, s.q, VecX::Zero(n));
+  sys.assembleKkt(VecX::Zero(n), s.lambda, {0, 1, 0, 1});
+  const MatX K = MatX(sys.kkt()).topLeftCorner(n, n);
+  sys.assembleKkt(VecX::Zero(n), s.lambda, {1, 0, 0, 1});
+  const MatX A = MatX(sys.kkt());
+  Eigen::ColPivHouseholderQR<MatX> qr(MatX(A.bottomLeftCorner(m, n)).transpose());
+  const MatX N = MatX(qr.householderQ()).rightCols(n - qr.rank());
+  const MatX Kr = N.transpose() * K * N, Mr = N.transpose() * A.topLeftCorner(n, n) * N;
+  Eigen::GeneralizedSelfAdjointEigenSolver<MatX> es(0.5 * (Kr + Kr.transpose()), 0.5 * (Mr + Mr.transpose()));
+  const double w11 = 2 * M_PI * M_PI * std::sqrt(kD / kRhoT);
+  EXPECT_GT(es.eigenvalues()[0], 0.0);
+  EXPECT_NEAR(std::sqrt(es.eigenvalues()[0]) / w11, 1.0, 1e-2);
+}
+
+TEST(AncfPlate, SimplySupportedSquarePlateSagsAsKirchhoffSays) {
+  // Reference: Timoshenko & Woinowsky-Krieger, uniform load q on a simply supported square:
+  // w_centre = 0.00406 q a^4 / D (nu = 0.3), q = rho t g. The supports are pins at the
+  // boundary nodes, so the (non-conforming) edges sag a little between them: 8 x 8 elements
+  // come out 1.7 % soft, 16 x 16 within 1 %.
+  auto sim = test::build(supportedPlate(16, R"J({"analysis": "static", "load_steps": 1})J", "[0, 0, -9.81]"));
+  std::vector<double> last;
+  const RunResult r = sim->run([&](double, const std::vector<double>& v) { last = v; });
+  ASSERT_EQ(r.status, "ok") << r.error;
+  const double w = 0.00406 * kRhoT * 9.81 / kD;
+  EXPECT_NEAR(-last[0] / w, 1.0, 1e-2);
+}
+
+}  // namespace
+}  // namespace flexmbd
