@@ -7,6 +7,7 @@
 #include "analysis/initial_conditions.h"
 #include "bodies/ancf/beam_element.h"
 #include "bodies/ancf/cable_element.h"
+#include "bodies/ancf/plate_element.h"
 #include "io/model_io.h"
 #include "simulation.h"
 
@@ -106,6 +107,26 @@ void beamElementForce(benchmark::State& st) {
   }
 }
 
+// The same for the 4-node plate element (48 coordinates).
+void plateElementForce(benchmark::State& st) {
+  const PlateElement el(0.075, 0.075, 0.001, 2e11, 0.3);
+  Vec48 e;
+  for (int c = 0; c < 4; ++c) {
+    const double x = (c == 1 || c == 2) ? 0.075 : 0.0, y = c >= 2 ? 0.075 : 0.0;
+    e.segment<12>(12 * c) << x, y, 0.001 * x * y, 1, 0, 0.01, 0, 1, 0.02, -0.01, -0.02, 1;
+  }
+  const bool with_k = st.range(0) == 1;
+  Vec48 Q;
+  Mat48 K;
+  for (auto _ : st) {
+    Q.setZero();
+    K.setZero();
+    el.addForce(e, Q, with_k ? &K : nullptr, 1.0);
+    benchmark::DoNotOptimize(Q.data());
+    benchmark::DoNotOptimize(K.data());
+  }
+}
+
 }  // namespace
 }  // namespace flexmbd
 
@@ -122,6 +143,8 @@ int registerScenes() {
   benchmark::RegisterBenchmark("cable-element/force+tangent", flexmbd::cableElementForce)->Arg(1);
   benchmark::RegisterBenchmark("beam-element/force", flexmbd::beamElementForce)->Arg(0);
   benchmark::RegisterBenchmark("beam-element/force+tangent", flexmbd::beamElementForce)->Arg(1);
+  benchmark::RegisterBenchmark("plate-element/force", flexmbd::plateElementForce)->Arg(0);
+  benchmark::RegisterBenchmark("plate-element/force+tangent", flexmbd::plateElementForce)->Arg(1);
   benchmark::RegisterBenchmark("cable-cantilever/hht", flexmbd::stepCable)
       ->Arg(64)->Arg(256)->Arg(1024)
       ->Unit(benchmark::kMicrosecond);
