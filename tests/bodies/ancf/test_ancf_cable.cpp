@@ -252,5 +252,34 @@ TEST(AncfCable, RigidBodyWeldedToTheTipMovesWithIt) {
   EXPECT_LT(viol, 1e-8);
 }
 
+TEST(AncfElements, MassProportionalDampingSlowsAFreeBodyExponentially) {
+  // Reference: Rayleigh damping -(alpha M + beta K) v on a free, undeformed body moving
+  // rigidly: K v = 0, so M v' = -alpha M v and v(t) = v0 exp(-alpha t), for every element.
+  const std::string material =
+      R"J("material": {"density": 7800, "youngs_modulus": 2e11, "poisson_ratio": 0.3,
+                       "damping": {"mass_proportional": 2.0, "stiffness_proportional": 1e-4}})J";
+  for (const std::string body : {
+           R"J({"name": "b", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
+                "section": {"shape": "circle", "diameter": 0.01}, "velocity": [0, 0, 1], )J" + material +
+               R"J(, "formulation": {"type": "ancf-cable", "elements": 4}})J",
+           R"J({"name": "b", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
+                "section": {"shape": "circle", "diameter": 0.01}, "velocity": [0, 0, 1], )J" + material +
+               R"J(, "formulation": {"type": "ancf-beam", "elements": 4}})J",
+           R"J({"name": "b", "type": "plate", "origin": [0, 0, 0], "u": [0.2, 0, 0], "v": [0, 0.2, 0],
+                "thickness": 0.002, "velocity": [0, 0, 1], )J" + material +
+               R"J(, "formulation": {"type": "ancf-plate", "elements": [2, 2]}})J"}) {
+    auto sim = test::build(R"J({"gravity": [0, 0, 0], "bodies": [)J" + body + R"J(],
+      "sensors": [{"name": "v", "type": "velocity", "at": {"body": "b", )J" +
+                           (body.find("plate") != std::string::npos ? std::string(R"J("uv": [0.5, 0.5])J")
+                                                                   : std::string(R"J("s": 0.5)J")) +
+                           R"J(}, "component": "z"}],
+      "solver": {"t_end": 1.0, "integrator": "hht", "step": 1e-3}})J");
+    std::vector<double> last;
+    const RunResult r = sim->run([&](double, const std::vector<double>& v) { last = v; });
+    ASSERT_EQ(r.status, "ok") << r.error;
+    EXPECT_NEAR(last[0], std::exp(-2.0), 2e-4) << body.substr(0, 60);
+  }
+}
+
 }  // namespace
 }  // namespace flexmbd
