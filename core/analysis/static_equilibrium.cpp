@@ -77,7 +77,8 @@ struct Newton {
       s.q += scale * rhs.head(n);
       s.lambda += scale * rhs.tail(m);
       const bool small =
-          (rhs.head(n).array().abs() <= o.tolerance * (1.0 + s.q.array().abs())).all();
+          (rhs.head(n).array().abs() <=
+           o.tolerance * (sys.coordinateScale().array() + s.q.array().abs())).all();
       if (scale == 1.0 && mu == 0.0 && small) return "";
     }
     return "Newton did not converge in " + std::to_string(limit) +

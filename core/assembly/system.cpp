@@ -69,7 +69,7 @@ void MultibodySystem::finalize() {
 
   // Evaluation scratch, sized once.
   q_ = v_ = Q_ = scale_ = VecX::Zero(n_);
-  scale_.setOnes();
+  for (auto& b : bodies_) b->coordinateScale(scale_.segment(b->offset(), b->size()));
   phi_ = phi_t_ = gamma_ = VecX::Zero(m_);
   for (auto& c : constraints_) {
     ConstraintTerms t;

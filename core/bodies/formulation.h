@@ -48,6 +48,11 @@ class Body {
   // the centreline tangent (AxisX): a clamp must then hold the tangent itself.
   virtual bool shearableFrame() const { return false; }
 
+  // Typical magnitude of each coordinate's changes, for error norms (segment of the
+  // system's scale): 1 for positions (m) and rotation parameters; ANCF gradients 1 / L_e, so
+  // that a tolerance on them means the same position error across an element.
+  virtual void coordinateScale(RefVec s) const { s.setOnes(); }
+
   // Initial coordinates and velocities of this body (segments of q, v).
   virtual void initialState(RefVec q, RefVec v) const = 0;
 

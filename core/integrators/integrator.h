@@ -16,7 +16,7 @@ namespace flexmbd {
 struct IntegratorOptions {
   double alpha = -0.1;          // HHT alpha in [-1/3, 0]
   int max_iterations = 12;      // Newton iterations per step
-  double tolerance = 1e-8;      // Newton: correction of q, relative to (1 + |q|)
+  double tolerance = 1e-8;      // Newton: correction of q_i relative to (scale_i + |q_i|)
   std::string linear_solver = "klu";
   int max_halvings = 6;         // step halvings before a step is declared failed
 };

@@ -30,6 +30,12 @@ class AncfBeam final : public Body {
   int size() const override { return 12 * (ne_ + 1); }
   std::string formulation() const override { return "ancf-beam"; }
   bool shearableFrame() const override { return true; }
+  void coordinateScale(RefVec s) const override {
+    for (int k = 0; k <= ne_; ++k) {
+      s.segment<3>(12 * k).setOnes();
+      s.segment<9>(12 * k + 3).setConstant(1 / elem_.length());
+    }
+  }
   void initialState(RefVec q, RefVec v) const override;
   int addMarker(const MarkerSpec& m) override;
   const std::vector<int>& markerCoordinates(int marker) const override;

@@ -30,6 +30,9 @@ class AncfCable final : public Body {
   int size() const override { return 6 * (ne_ + 1); }
   std::string formulation() const override { return "ancf-cable"; }
   int frameAxes() const override { return 1; }
+  void coordinateScale(RefVec s) const override {
+    for (int k = 0; k <= ne_; ++k) s.segment<6>(6 * k) << 1, 1, 1, Vec3::Constant(1 / elem_.length());
+  }
   void initialState(RefVec q, RefVec v) const override;
   int addMarker(const MarkerSpec& m) override;
   const std::vector<int>& markerCoordinates(int marker) const override;

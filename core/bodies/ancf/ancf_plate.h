@@ -5,6 +5,7 @@
 // combination of [r_x, r_y, r_z], all linear in the coordinates.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "bodies/ancf/plate_element.h"
@@ -27,6 +28,13 @@ class AncfPlate final : public Body {
   int size() const override { return 12 * (d_.nu + 1) * (d_.nv + 1); }
   std::string formulation() const override { return "ancf-plate"; }
   bool shearableFrame() const override { return true; }
+  void coordinateScale(RefVec s) const override {
+    const double g = 1 / std::min(dx_, dy_);
+    for (int n = 0; n < (d_.nu + 1) * (d_.nv + 1); ++n) {
+      s.segment<3>(12 * n).setOnes();
+      s.segment<9>(12 * n + 3).setConstant(g);
+    }
+  }
   void initialState(RefVec q, RefVec v) const override;
   int addMarker(const MarkerSpec& m) override;
   const std::vector<int>& markerCoordinates(int marker) const override;
