@@ -109,6 +109,27 @@ TEST(AncfBeam, LargeDeflectionCantileverMatchesTheElastica) {
   EXPECT_NEAR(tip.z(), -0.49346, 1e-4);
 }
 
+TEST(AncfBeam, PureEndMomentRollsItIntoACircle) {
+  // Reference: M = 2 pi EI / L bends the cantilever into a full circle (tip back at the clamp),
+  // M = pi EI / L into a half circle (tip at (0, 2 L / pi)). The element is slightly soft
+  // under large rotation (the interpolated directors shorten inside an element, which lowers
+  // r_xx . d); the gap converges as h^2 (32 elements: 1.4e-2 L, 64: 4.0e-3 L).
+  auto sim = test::build(cantilever(64,
+      R"J({"name": "m", "type": "torque", "at": {"body": "bar", "s": 1}, "axis": [0, -1, 0], "value": )J" +
+          std::to_string(2 * M_PI * kEI) + "}",
+      R"J({"analysis": "static", "load_steps": 20})J"));
+  std::vector<double> last, half;
+  int row = 0;
+  const RunResult r = sim->run([&](double, const std::vector<double>& v) {
+    last = v;
+    if (++row == 10) half = v;
+  });
+  ASSERT_EQ(r.status, "ok") << r.error;
+  EXPECT_LT(Vec3(last[0], last[1], last[2]).norm(), 6e-3);
+  EXPECT_NEAR(half[0], 0.0, 2e-3);
+  EXPECT_NEAR(half[2], 2 / M_PI, 2e-3);
+}
+
 TEST(AncfBeam, CantileverFrequenciesMatchEulerBernoulli) {
   // Reference: w_1 = 1.875104^2 sqrt(EI / (rho A L^4)) (Euler-Bernoulli). Rotary inertia and
   // shear (Timoshenko) lower it by ~1e-4 at L/h = 100; the mesh error raises it (16
