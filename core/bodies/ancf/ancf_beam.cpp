@@ -12,36 +12,41 @@ namespace {
 const int kCentre[4] = {0, 1, 4, 5};  // nodal vectors of the centreline: r1, r1_x, r2, r2_x
 }
 
-AncfBeam::AncfBeam(std::string name, const BeamData& d)
-    : Body(std::move(name)), d_(d), ne_(d.elements),
-      elem_((d.to - d.from).norm() / d.elements, d.section) {
-  const double L = elem_.length();
+// Centreline mass and gravity (Hermite, 4-point Gauss: exact), directors' rotary inertia
+// (linear).
+ElementAssembly<BeamElement, 8> AncfBeam::assemble(const BeamData& d) {
+  const double L = (d.to - d.from).norm() / d.elements;
   static const double x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
                               0.9305681557970263};
   static const double w[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
                               0.1739274225687269};
-  // Centreline mass and gravity (Hermite), directors' rotary inertia (linear).
-  m_.setZero();
-  gravity_.setZero();
+  Eigen::Matrix<double, 8, 8> m = Eigen::Matrix<double, 8, 8>::Zero();
+  Eigen::Matrix<double, 8, 1> gravity = Eigen::Matrix<double, 8, 1>::Zero();
   for (int g = 0; g < 4; ++g) {
     double s[4];
     hermite::values(x[g], L, s);
     for (int i = 0; i < 4; ++i) {
-      gravity_[kCentre[i]] += d.rhoA * L * w[g] * s[i];
-      for (int j = 0; j < 4; ++j) m_(kCentre[i], kCentre[j]) += d.rhoA * L * w[g] * s[i] * s[j];
+      gravity[kCentre[i]] += d.rhoA * L * w[g] * s[i];
+      for (int j = 0; j < 4; ++j) m(kCentre[i], kCentre[j]) += d.rhoA * L * w[g] * s[i] * s[j];
     }
   }
   const double lin[2][2] = {{L / 3, L / 6}, {L / 6, L / 3}};
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j) {
-      m_(2 + 4 * i, 2 + 4 * j) = d.rhoIz * lin[i][j];  // d1 = r_y: int y^2 dA = Iz
-      m_(3 + 4 * i, 3 + 4 * j) = d.rhoIy * lin[i][j];  // d2 = r_z: int z^2 dA = Iy
+      m(2 + 4 * i, 2 + 4 * j) = d.rhoIz * lin[i][j];  // d1 = r_y: int y^2 dA = Iz
+      m(3 + 4 * i, 3 + 4 * j) = d.rhoIy * lin[i][j];  // d2 = r_z: int z^2 dA = Iy
     }
-  for (int e = 0; e < ne_; ++e) {
-    element_coords_.push_back(allCoordinates(24));
-    for (int& i : element_coords_.back()) i += 12 * e;
+  std::vector<std::vector<int>> coords;
+  for (int e = 0; e < d.elements; ++e) {
+    coords.push_back(allCoordinates(24));
+    for (int& i : coords.back()) i += 12 * e;
   }
+  return {BeamElement(L, d.section), coords, m, gravity, d.alpha, d.beta};
 }
+
+AncfBeam::AncfBeam(std::string name, const BeamData& d)
+    : Body(std::move(name)), d_(d), ne_(d.elements), L_((d.to - d.from).norm() / d.elements),
+      elements_(assemble(d)) {}
 
 void AncfBeam::initialState(RefVec q, RefVec v) const {
   const Vec3 axis = d_.to - d_.from, mid = 0.5 * (d_.from + d_.to);
@@ -65,7 +70,7 @@ int AncfBeam::addMarker(const MarkerSpec& m) {
 }
 
 const std::vector<int>& AncfBeam::markerCoordinates(int marker) const {
-  return element_coords_[markers_[marker].element];
+  return elements_.coordinates()[markers_[marker].element];
 }
 
 void AncfBeam::directorWeights(int c, double xi, double w[8]) const {
@@ -73,9 +78,9 @@ void AncfBeam::directorWeights(int c, double xi, double w[8]) const {
   double s[4];
   if (c < 1) {
     if (c < 0)
-      hermite::values(xi, elem_.length(), s);
+      hermite::values(xi, L_, s);
     else
-      hermite::firstDerivatives(xi, elem_.length(), s);
+      hermite::firstDerivatives(xi, L_, s);
     for (int i = 0; i < 4; ++i) w[kCentre[i]] = s[i];
   } else {
     w[c + 1] = 1 - xi;  // r_y: vectors 2, 6; r_z: 3, 7
@@ -148,72 +153,6 @@ bool AncfBeam::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F,
   for (int k = 1; k <= 3; ++k)
     T += Vec3(q.segment<3>(12 * mk.element + i + 3 * k)).cross(Vec3(Q.segment<3>(i + 3 * k)));
   return true;
-}
-
-void AncfBeam::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
-  const bool damped = d_.alpha != 0.0 || d_.beta != 0.0;
-  Mat24 K;
-  for (int e = 0; e < ne_; ++e) {
-    Vec24 Qe;
-    for (int i = 0; i < 8; ++i) Qe.segment<3>(3 * i) = gravity_[i] * g;
-    if (d_.beta != 0.0) K.setZero();
-    elem_.addForce(element(q, e), Qe, d_.beta != 0.0 ? &K : nullptr, 1.0);
-    if (damped) {
-      const Vec24 ve = element(v, e);
-      for (int i = 0; i < 8; ++i)
-        for (int j = 0; j < 8; ++j) Qe.segment<3>(3 * i) -= d_.alpha * m_(i, j) * ve.segment<3>(3 * j);
-      if (d_.beta != 0.0) Qe.noalias() -= d_.beta * K * ve;
-    }
-    Q.segment<24>(12 * e) += Qe;
-  }
-}
-
-void AncfBeam::addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const {
-  for (int e = 0; e < ne_; ++e)
-    for (int i = 0; i < 8; ++i)
-      for (int j = 0; j < 8; ++j)
-        if (m_(i, j) != 0.0) out.segment<3>(12 * e + 3 * i) += m_(i, j) * a.segment<3>(12 * e + 3 * j);
-}
-
-void AncfBeam::addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
-                                  double cM, double cK, double cC,
-                                  std::vector<MatX>& blocks) const {
-  // (cM + cC alpha) M_e + (cK + cC beta) K_e; the q-derivative of beta K(q) v is left out.
-  const double cm = cM + cC * d_.alpha, ck = cK + cC * d_.beta;
-  Mat24 K;
-  Vec24 dummy = Vec24::Zero();
-  for (int e = 0; e < ne_; ++e) {
-    Eigen::Ref<MatX> B = blocks[e];
-    for (int i = 0; i < 8; ++i)
-      for (int j = 0; j < 8; ++j)
-        if (m_(i, j) != 0.0) B.block<3, 3>(3 * i, 3 * j).diagonal().array() += cm * m_(i, j);
-    if (ck == 0.0) continue;
-    K.setZero();
-    elem_.addForce(element(q, e), dummy, &K, ck);
-    B += K;
-  }
-}
-
-double AncfBeam::kineticEnergy(const CRefVec&, const CRefVec& v) const {
-  double T = 0;
-  for (int e = 0; e < ne_; ++e)
-    for (int i = 0; i < 8; ++i)
-      for (int j = 0; j < 8; ++j)
-        T += 0.5 * m_(i, j) * v.segment<3>(12 * e + 3 * i).dot(v.segment<3>(12 * e + 3 * j));
-  return T;
-}
-
-double AncfBeam::potentialEnergy(const CRefVec& q, const Vec3& g) const {
-  double V = 0;
-  for (int e = 0; e < ne_; ++e)
-    for (int i = 0; i < 8; ++i) V -= gravity_[i] * g.dot(q.segment<3>(12 * e + 3 * i));
-  return V;
-}
-
-double AncfBeam::strainEnergy(const CRefVec& q) const {
-  double U = 0;
-  for (int e = 0; e < ne_; ++e) U += elem_.energy(element(q, e));
-  return U;
 }
 
 }  // namespace flexmbd

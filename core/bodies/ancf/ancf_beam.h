@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bodies/ancf/beam_element.h"
+#include "bodies/ancf/element_assembly.h"
 #include "bodies/formulation.h"
 
 namespace flexmbd {
@@ -33,7 +34,7 @@ class AncfBeam final : public Body {
   void coordinateScale(RefVec s) const override {
     for (int k = 0; k <= ne_; ++k) {
       s.segment<3>(12 * k).setOnes();
-      s.segment<9>(12 * k + 3).setConstant(1 / elem_.length());
+      s.segment<9>(12 * k + 3).setConstant(1 / L_);
     }
   }
   void initialState(RefVec q, RefVec v) const override;
@@ -47,16 +48,26 @@ class AncfBeam final : public Body {
   void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
   bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const override;
 
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
-  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const override;
-  std::vector<std::vector<int>> matrixBlocks() const override { return element_coords_; }
-  void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override {
+    elements_.addForces(q, v, g, Q);
+  }
+  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const override {
+    elements_.addMassTimes(a, out);
+  }
+  std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
+  void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
                           double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override;
+                          std::vector<MatX>& blocks) const override {
+    elements_.addIterationMatrix(q, cM, cK, cC, blocks);
+  }
 
-  double kineticEnergy(const CRefVec& q, const CRefVec& v) const override;
-  double potentialEnergy(const CRefVec& q, const Vec3& g) const override;
-  double strainEnergy(const CRefVec& q) const override;
+  double kineticEnergy(const CRefVec&, const CRefVec& v) const override {
+    return elements_.kineticEnergy(v);
+  }
+  double potentialEnergy(const CRefVec& q, const Vec3& g) const override {
+    return elements_.potentialEnergy(q, g);
+  }
+  double strainEnergy(const CRefVec& q) const override { return elements_.strainEnergy(q); }
 
  private:
   // A point at xi of an element; its frame axes are the directors [r_x, r_y, r_z] times C
@@ -73,13 +84,13 @@ class AncfBeam final : public Body {
   // Weights for a marker quantity (frame axes through C).
   void weights(Quantity what, const Marker& mk, double w[8]) const;
 
+  static ElementAssembly<BeamElement, 8> assemble(const BeamData& d);
+
   BeamData d_;
   int ne_;
-  BeamElement elem_;
-  Eigen::Matrix<double, 8, 8> m_;  // scalar element mass matrix over the 8 nodal vectors
-  Eigen::Matrix<double, 8, 1> gravity_;
+  double L_;  // element length (m)
+  ElementAssembly<BeamElement, 8> elements_;
   std::vector<Marker> markers_;
-  std::vector<std::vector<int>> element_coords_;
 };
 
 }  // namespace flexmbd

@@ -8,28 +8,33 @@
 
 namespace flexmbd {
 
-AncfCable::AncfCable(std::string name, const CableData& d)
-    : Body(std::move(name)), d_(d), ne_(d.elements),
-      elem_((d.to - d.from).norm() / d.elements, d.EA, d.EI) {
-  const double L = elem_.length();
-  // Constant mass and gravity integrals by 4-point Gauss (exact: degree 6 and 3).
+// Constant mass and gravity integrals by 4-point Gauss (exact: degree 6 and 3).
+ElementAssembly<CableElement, 4> AncfCable::assemble(const CableData& d) {
+  const double L = (d.to - d.from).norm() / d.elements;
   static const double x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
                               0.9305681557970263};
   static const double w[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
                               0.1739274225687269};
-  m_.setZero();
-  gravity_.setZero();
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d gravity = Eigen::Vector4d::Zero();
   for (int g = 0; g < 4; ++g) {
     double s[4];
     hermite::values(x[g], L, s);
     const Eigen::Map<Eigen::Vector4d> sv(s);
-    m_ += (d.rhoA * L * w[g]) * sv * sv.transpose();
-    gravity_ += (d.rhoA * L * w[g]) * sv;
+    m += (d.rhoA * L * w[g]) * sv * sv.transpose();
+    gravity += (d.rhoA * L * w[g]) * sv;
   }
-  for (int e = 0; e < ne_; ++e) element_coords_.push_back(allCoordinates(12));
-  for (int e = 0; e < ne_; ++e)
-    for (int& i : element_coords_[e]) i += 6 * e;
+  std::vector<std::vector<int>> coords;
+  for (int e = 0; e < d.elements; ++e) {
+    coords.push_back(allCoordinates(12));
+    for (int& i : coords.back()) i += 6 * e;
+  }
+  return {CableElement(L, d.EA, d.EI), coords, m, gravity, d.alpha, d.beta};
 }
+
+AncfCable::AncfCable(std::string name, const CableData& d)
+    : Body(std::move(name)), d_(d), ne_(d.elements), L_((d.to - d.from).norm() / d.elements),
+      elements_(assemble(d)) {}
 
 void AncfCable::initialState(RefVec q, RefVec v) const {
   const Vec3 axis = d_.to - d_.from, t = axis.normalized();
@@ -52,7 +57,7 @@ int AncfCable::addMarker(const MarkerSpec& m) {
 }
 
 const std::vector<int>& AncfCable::markerCoordinates(int marker) const {
-  return element_coords_[markers_[marker].element];
+  return elements_.coordinates()[markers_[marker].element];
 }
 
 void AncfCable::kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec&, Vec3& x,
@@ -60,9 +65,9 @@ void AncfCable::kinematics(Quantity what, int marker, const CRefVec& q, const CR
   const Marker& mk = markers_[marker];
   double s[4];
   if (what == Quantity::Position)
-    hermite::values(mk.xi, elem_.length(), s);
+    hermite::values(mk.xi, L_, s);
   else if (what == Quantity::AxisX)
-    hermite::firstDerivatives(mk.xi, elem_.length(), s);
+    hermite::firstDerivatives(mk.xi, L_, s);
   else
     throw std::logic_error("an ANCF cable has no cross-section axes");
   // Linear in the coordinates: x = S e, J = S, d(J v)/dq = 0.
@@ -80,7 +85,7 @@ void AncfCable::kinematics(Quantity what, int marker, const CRefVec& q, const CR
 void AncfCable::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
   const Marker& mk = markers_[marker];
   double s[4];
-  hermite::firstDerivatives(mk.xi, elem_.length(), s);
+  hermite::firstDerivatives(mk.xi, L_, s);
   const Vec12 e = element(q, mk.element);
   Vec3 a = Vec3::Zero();
   for (int i = 0; i < 4; ++i) a += s[i] * e.segment<3>(3 * i);
@@ -93,7 +98,7 @@ void AncfCable::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
 void AncfCable::addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const {
   const Marker& mk = markers_[marker];
   double s[4];
-  hermite::firstDerivatives(mk.xi, elem_.length(), s);
+  hermite::firstDerivatives(mk.xi, L_, s);
   const Vec12 e = element(q, mk.element);
   Vec3 a = Vec3::Zero();
   for (int i = 0; i < 4; ++i) a += s[i] * e.segment<3>(3 * i);
@@ -113,77 +118,6 @@ bool AncfCable::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F
   F = Q.segment<3>(i);
   T = Vec3(q.segment<3>(6 * mk.element + i + 3)).cross(Vec3(Q.segment<3>(i + 3)));
   return true;
-}
-
-void AncfCable::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
-  const bool damped = d_.alpha != 0.0 || d_.beta != 0.0;
-  Mat12 K;
-  for (int e = 0; e < ne_; ++e) {
-    const Vec12 qe = element(q, e);
-    Vec12 Qe;
-    // Gravity and elastic forces.
-    for (int i = 0; i < 4; ++i) Qe.segment<3>(3 * i) = gravity_[i] * g;
-    if (d_.beta != 0.0) K.setZero();
-    elem_.addForce(qe, Qe, d_.beta != 0.0 ? &K : nullptr, 1.0);
-    // Rayleigh damping -(alpha M + beta K) v.
-    if (damped) {
-      const Vec12 ve = element(v, e);
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) Qe.segment<3>(3 * i) -= d_.alpha * m_(i, j) * ve.segment<3>(3 * j);
-      if (d_.beta != 0.0) Qe.noalias() -= d_.beta * K * ve;
-    }
-    Q.segment<12>(6 * e) += Qe;
-  }
-}
-
-void AncfCable::addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const {
-  for (int e = 0; e < ne_; ++e)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j)
-        out.segment<3>(6 * e + 3 * i) += m_(i, j) * a.segment<3>(6 * e + 3 * j);
-}
-
-std::vector<std::vector<int>> AncfCable::matrixBlocks() const { return element_coords_; }
-
-void AncfCable::addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&,
-                                   const Vec3&, double cM, double cK, double cC,
-                                   std::vector<MatX>& blocks) const {
-  // Per element: (cM + cC alpha) M_e + (cK + cC beta) K_e. The q-derivative of the damping
-  // force beta K(q) v is left out of the Newton matrix (it changes convergence, not results).
-  const double cm = cM + cC * d_.alpha, ck = cK + cC * d_.beta;
-  Mat12 K;
-  Vec12 dummy = Vec12::Zero();
-  for (int e = 0; e < ne_; ++e) {
-    Eigen::Ref<MatX> B = blocks[e];
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) B.block<3, 3>(3 * i, 3 * j).diagonal().array() += cm * m_(i, j);
-    if (ck == 0.0) continue;
-    K.setZero();
-    elem_.addForce(element(q, e), dummy, &K, ck);
-    B += K;
-  }
-}
-
-double AncfCable::kineticEnergy(const CRefVec&, const CRefVec& v) const {
-  double T = 0;
-  for (int e = 0; e < ne_; ++e)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j)
-        T += 0.5 * m_(i, j) * v.segment<3>(6 * e + 3 * i).dot(v.segment<3>(6 * e + 3 * j));
-  return T;
-}
-
-double AncfCable::potentialEnergy(const CRefVec& q, const Vec3& g) const {
-  double V = 0;
-  for (int e = 0; e < ne_; ++e)
-    for (int i = 0; i < 4; ++i) V -= gravity_[i] * g.dot(q.segment<3>(6 * e + 3 * i));
-  return V;
-}
-
-double AncfCable::strainEnergy(const CRefVec& q) const {
-  double U = 0;
-  for (int e = 0; e < ne_; ++e) U += elem_.energy(element(q, e));
-  return U;
 }
 
 }  // namespace flexmbd

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bodies/ancf/cable_element.h"
+#include "bodies/ancf/element_assembly.h"
 #include "bodies/formulation.h"
 
 namespace flexmbd {
@@ -31,7 +32,7 @@ class AncfCable final : public Body {
   std::string formulation() const override { return "ancf-cable"; }
   int frameAxes() const override { return 1; }
   void coordinateScale(RefVec s) const override {
-    for (int k = 0; k <= ne_; ++k) s.segment<6>(6 * k) << 1, 1, 1, Vec3::Constant(1 / elem_.length());
+    for (int k = 0; k <= ne_; ++k) s.segment<6>(6 * k) << 1, 1, 1, Vec3::Constant(1 / L_);
   }
   void initialState(RefVec q, RefVec v) const override;
   int addMarker(const MarkerSpec& m) override;
@@ -44,16 +45,26 @@ class AncfCable final : public Body {
   void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
   bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const override;
 
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
-  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const override;
-  std::vector<std::vector<int>> matrixBlocks() const override;
-  void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override {
+    elements_.addForces(q, v, g, Q);
+  }
+  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const override {
+    elements_.addMassTimes(a, out);
+  }
+  std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
+  void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
                           double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override;
+                          std::vector<MatX>& blocks) const override {
+    elements_.addIterationMatrix(q, cM, cK, cC, blocks);
+  }
 
-  double kineticEnergy(const CRefVec& q, const CRefVec& v) const override;
-  double potentialEnergy(const CRefVec& q, const Vec3& g) const override;
-  double strainEnergy(const CRefVec& q) const override;
+  double kineticEnergy(const CRefVec&, const CRefVec& v) const override {
+    return elements_.kineticEnergy(v);
+  }
+  double potentialEnergy(const CRefVec& q, const Vec3& g) const override {
+    return elements_.potentialEnergy(q, g);
+  }
+  double strainEnergy(const CRefVec& q) const override { return elements_.strainEnergy(q); }
 
   int elements() const { return ne_; }
 
@@ -63,14 +74,13 @@ class AncfCable final : public Body {
     double xi;
   };
   Vec12 element(const CRefVec& x, int e) const { return x.segment<12>(6 * e); }
+  static ElementAssembly<CableElement, 4> assemble(const CableData& d);
 
   CableData d_;
   int ne_;
-  CableElement elem_;
-  Eigen::Matrix4d m_;       // scalar mass matrix rho A L int S_i S_j dxi (kron I3 gives M_e)
-  Eigen::Vector4d gravity_;  // rho A L int S_i dxi (times g gives Q_g)
+  double L_;  // element length (m)
+  ElementAssembly<CableElement, 4> elements_;
   std::vector<Marker> markers_;
-  std::vector<std::vector<int>> element_coords_;  // 12 coordinates of each element
 };
 
 }  // namespace flexmbd

@@ -8,31 +8,29 @@
 
 namespace flexmbd {
 
-AncfPlate::AncfPlate(std::string name, const PlateData& d)
-    : Body(std::move(name)), d_(d), dx_(d.u.norm() / d.nu), dy_(d.v.norm() / d.nv),
-      elem_(dx_, dy_, d.thickness, d.E, d.nu_poisson) {
-  frame_ << d.u.normalized(), d.v.normalized(), d.u.cross(d.v).normalized();
-  // Mass and gravity by 4 x 4 Gauss (exact for the Adini products).
+// Mass and gravity by 4 x 4 Gauss (exact for the Adini products); element coordinates:
+// corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), 12 each.
+ElementAssembly<PlateElement, 16> AncfPlate::assemble(const PlateData& d) {
   static const double p[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
                               0.8611363115940526};
   static const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                               0.3478548451374538};
-  const double a = dx_ / 2, b = dy_ / 2, t = d.thickness;
-  m_.setZero();
-  gravity_.setZero();
+  const double dx = d.u.norm() / d.nu, dy = d.v.norm() / d.nv, t = d.thickness;
+  Eigen::Matrix<double, 16, 16> m = Eigen::Matrix<double, 16, 16>::Zero();
+  Eigen::Matrix<double, 16, 1> gravity = Eigen::Matrix<double, 16, 1>::Zero();
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
-      const double dA = w[i] * w[j] * a * b;
+      const double dA = w[i] * w[j] * dx * dy / 4;
       double pos[16], dir[16];
-      directorWeights(-1, p[i], p[j], pos);
-      directorWeights(2, p[i], p[j], dir);
+      directorWeights(-1, p[i], p[j], dx, dy, pos);
+      directorWeights(2, p[i], p[j], dx, dy, dir);
       for (int k = 0; k < 16; ++k) {
-        gravity_[k] += d.density * t * dA * pos[k];
+        gravity[k] += d.density * t * dA * pos[k];
         for (int l = 0; l < 16; ++l)
-          m_(k, l) += d.density * dA * (t * pos[k] * pos[l] + t * t * t / 12 * dir[k] * dir[l]);
+          m(k, l) += d.density * dA * (t * pos[k] * pos[l] + t * t * t / 12 * dir[k] * dir[l]);
       }
     }
-  // Element coordinates: corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), 12 each.
+  std::vector<std::vector<int>> coords;
   for (int je = 0; je < d.nv; ++je)
     for (int ie = 0; ie < d.nu; ++ie) {
       std::vector<int> c;
@@ -40,20 +38,15 @@ AncfPlate::AncfPlate(std::string name, const PlateData& d)
                             (je + 1) * (d.nu + 1) + ie + 1, (je + 1) * (d.nu + 1) + ie};
       for (int n : nodes)
         for (int k = 0; k < 12; ++k) c.push_back(12 * n + k);
-      element_coords_.push_back(c);
+      coords.push_back(c);
     }
+  return {PlateElement(dx, dy, t, d.E, d.nu_poisson), coords, m, gravity, d.alpha, d.beta};
 }
 
-Vec48 AncfPlate::gather(const CRefVec& x, int e) const {
-  Vec48 out;
-  const auto& c = element_coords_[e];
-  for (int k = 0; k < 48; ++k) out[k] = x[c[k]];
-  return out;
-}
-
-void AncfPlate::scatterAdd(const Vec48& f, int e, RefVec out) const {
-  const auto& c = element_coords_[e];
-  for (int k = 0; k < 48; ++k) out[c[k]] += f[k];
+AncfPlate::AncfPlate(std::string name, const PlateData& d)
+    : Body(std::move(name)), d_(d), dx_(d.u.norm() / d.nu), dy_(d.v.norm() / d.nv),
+      elements_(assemble(d)) {
+  frame_ << d.u.normalized(), d.v.normalized(), d.u.cross(d.v).normalized();
 }
 
 void AncfPlate::initialState(RefVec q, RefVec v) const {
@@ -83,12 +76,13 @@ int AncfPlate::addMarker(const MarkerSpec& m) {
 }
 
 const std::vector<int>& AncfPlate::markerCoordinates(int marker) const {
-  return element_coords_[markers_[marker].element];
+  return elements_.coordinates()[markers_[marker].element];
 }
 
-void AncfPlate::directorWeights(int c, double xi, double eta, double w[16]) const {
+void AncfPlate::directorWeights(int c, double xi, double eta, double dx, double dy,
+                                double w[16]) {
   adini::Derivs s[16];
-  adini::midSurface(xi, eta, dx_ / 2, dy_ / 2, s);
+  adini::midSurface(xi, eta, dx / 2, dy / 2, s);
   for (int k = 0; k < 16; ++k) w[k] = c == -1 ? s[k].v : c == 0 ? s[k].x : c == 1 ? s[k].y : 0.0;
   if (c == 2)
     for (int corner = 0; corner < 4; ++corner) w[4 * corner + 3] = adini::bilinear(corner, xi, eta);
@@ -111,7 +105,7 @@ void AncfPlate::kinematics(Quantity what, int marker, const CRefVec& q, const CR
   const Marker& mk = markers_[marker];
   double w[16];
   weights(what, mk, w);
-  const Vec48 e = gather(q, mk.element);
+  const Vec48 e = elements_.gather(q, mk.element);
   x.setZero();
   for (int i = 0; i < 16; ++i) {
     x += w[i] * e.segment<3>(3 * i);
@@ -123,7 +117,7 @@ void AncfPlate::kinematics(Quantity what, int marker, const CRefVec& q, const CR
 // omega = (r_x x r_x_dot + r_y x r_y_dot + d x d_dot) / 2 for the near-orthonormal frame.
 void AncfPlate::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
   const Marker& mk = markers_[marker];
-  const Vec48 e = gather(q, mk.element);
+  const Vec48 e = elements_.gather(q, mk.element);
   Jw.setZero();
   for (int c = 0; c < 3; ++c) {
     double w[16];
@@ -145,77 +139,6 @@ void AncfPlate::addAngularHessian(int marker, const CRefVec&, const Vec3& T, Ref
       for (int i = 0; i < 16; ++i)
         if (w[i] != 0.0 && w[j] != 0.0) H.block<3, 3>(3 * i, 3 * j) += (w[i] * w[j]) * S;
   }
-}
-
-void AncfPlate::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
-  const bool damped = d_.alpha != 0.0 || d_.beta != 0.0;
-  Mat48 K;
-  for (size_t e = 0; e < element_coords_.size(); ++e) {
-    Vec48 Qe;
-    for (int i = 0; i < 16; ++i) Qe.segment<3>(3 * i) = gravity_[i] * g;
-    if (d_.beta != 0.0) K.setZero();
-    elem_.addForce(gather(q, e), Qe, d_.beta != 0.0 ? &K : nullptr, 1.0);
-    if (damped) {
-      const Vec48 ve = gather(v, e);
-      for (int i = 0; i < 16; ++i)
-        for (int j = 0; j < 16; ++j) Qe.segment<3>(3 * i) -= d_.alpha * m_(i, j) * ve.segment<3>(3 * j);
-      if (d_.beta != 0.0) Qe.noalias() -= d_.beta * K * ve;
-    }
-    scatterAdd(Qe, e, Q);
-  }
-}
-
-void AncfPlate::addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const {
-  for (size_t e = 0; e < element_coords_.size(); ++e) {
-    const Vec48 ae = gather(a, e);
-    Vec48 f = Vec48::Zero();
-    for (int i = 0; i < 16; ++i)
-      for (int j = 0; j < 16; ++j) f.segment<3>(3 * i) += m_(i, j) * ae.segment<3>(3 * j);
-    scatterAdd(f, e, out);
-  }
-}
-
-void AncfPlate::addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
-                                   double cM, double cK, double cC,
-                                   std::vector<MatX>& blocks) const {
-  const double cm = cM + cC * d_.alpha, ck = cK + cC * d_.beta;
-  Mat48 K;
-  Vec48 dummy = Vec48::Zero();
-  for (size_t e = 0; e < element_coords_.size(); ++e) {
-    Eigen::Ref<MatX> B = blocks[e];
-    for (int i = 0; i < 16; ++i)
-      for (int j = 0; j < 16; ++j)
-        if (m_(i, j) != 0.0) B.block<3, 3>(3 * i, 3 * j).diagonal().array() += cm * m_(i, j);
-    if (ck == 0.0) continue;
-    K.setZero();
-    elem_.addForce(gather(q, e), dummy, &K, ck);
-    B += K;
-  }
-}
-
-double AncfPlate::kineticEnergy(const CRefVec&, const CRefVec& v) const {
-  double T = 0;
-  for (size_t e = 0; e < element_coords_.size(); ++e) {
-    const Vec48 ve = gather(v, e);
-    for (int i = 0; i < 16; ++i)
-      for (int j = 0; j < 16; ++j) T += 0.5 * m_(i, j) * ve.segment<3>(3 * i).dot(ve.segment<3>(3 * j));
-  }
-  return T;
-}
-
-double AncfPlate::potentialEnergy(const CRefVec& q, const Vec3& g) const {
-  double V = 0;
-  for (size_t e = 0; e < element_coords_.size(); ++e) {
-    const Vec48 qe = gather(q, e);
-    for (int i = 0; i < 16; ++i) V -= gravity_[i] * g.dot(qe.segment<3>(3 * i));
-  }
-  return V;
-}
-
-double AncfPlate::strainEnergy(const CRefVec& q) const {
-  double U = 0;
-  for (size_t e = 0; e < element_coords_.size(); ++e) U += elem_.energy(gather(q, e));
-  return U;
 }
 
 }  // namespace flexmbd

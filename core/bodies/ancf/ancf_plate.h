@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "bodies/ancf/element_assembly.h"
 #include "bodies/ancf/plate_element.h"
 #include "bodies/formulation.h"
 
@@ -45,16 +46,26 @@ class AncfPlate final : public Body {
   void angularJacobian(int marker, const CRefVec& q, RefMat Jw) const override;
   void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
 
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
-  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const override;
-  std::vector<std::vector<int>> matrixBlocks() const override { return element_coords_; }
-  void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override {
+    elements_.addForces(q, v, g, Q);
+  }
+  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const override {
+    elements_.addMassTimes(a, out);
+  }
+  std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
+  void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
                           double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override;
+                          std::vector<MatX>& blocks) const override {
+    elements_.addIterationMatrix(q, cM, cK, cC, blocks);
+  }
 
-  double kineticEnergy(const CRefVec& q, const CRefVec& v) const override;
-  double potentialEnergy(const CRefVec& q, const Vec3& g) const override;
-  double strainEnergy(const CRefVec& q) const override;
+  double kineticEnergy(const CRefVec&, const CRefVec& v) const override {
+    return elements_.kineticEnergy(v);
+  }
+  double potentialEnergy(const CRefVec& q, const Vec3& g) const override {
+    return elements_.potentialEnergy(q, g);
+  }
+  double strainEnergy(const CRefVec& q) const override { return elements_.strainEnergy(q); }
 
  private:
   struct Marker {
@@ -62,20 +73,20 @@ class AncfPlate final : public Body {
     double xi, eta;
     Mat3 C;  // marker frame in the reference directors
   };
-  Vec48 gather(const CRefVec& x, int e) const;
-  void scatterAdd(const Vec48& f, int e, RefVec out) const;
-  // Weights of the 16 nodal vectors for the position (-1) or director c (0 r_x, 1 r_y, 2 r_z).
-  void directorWeights(int c, double xi, double eta, double w[16]) const;
+  // Weights of the 16 nodal vectors for the position (-1) or director c (0 r_x, 1 r_y, 2 r_z)
+  // on an element of sides dx, dy.
+  static void directorWeights(int c, double xi, double eta, double dx, double dy, double w[16]);
+  void directorWeights(int c, double xi, double eta, double w[16]) const {
+    directorWeights(c, xi, eta, dx_, dy_, w);
+  }
   void weights(Quantity what, const Marker& mk, double w[16]) const;
+  static ElementAssembly<PlateElement, 16> assemble(const PlateData& d);
 
   PlateData d_;
   Mat3 frame_;
   double dx_, dy_;
-  PlateElement elem_;
-  Eigen::Matrix<double, 16, 16> m_;
-  Eigen::Matrix<double, 16, 1> gravity_;
+  ElementAssembly<PlateElement, 16> elements_;
   std::vector<Marker> markers_;
-  std::vector<std::vector<int>> element_coords_;
 };
 
 }  // namespace flexmbd

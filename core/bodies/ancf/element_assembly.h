@@ -1,0 +1,120 @@
+// The element loops shared by the ANCF bodies (cable, beam, plate): each element has NV nodal
+// 3-vectors at given body coordinates, a constant scalar mass matrix m (M_e = m kron I3), a
+// gravity vector (Q_g = gravity kron g), an elastic Element (energy, addForce with the
+// analytic tangent) and Rayleigh damping -(alpha M + beta K(q)) v.
+#pragma once
+
+#include <vector>
+
+#include "bodies/formulation.h"
+
+namespace flexmbd {
+
+template <class Element, int NV>
+class ElementAssembly {
+ public:
+  using VecE = Eigen::Matrix<double, 3 * NV, 1>;
+  using MatE = Eigen::Matrix<double, 3 * NV, 3 * NV>;
+  using MassE = Eigen::Matrix<double, NV, NV>;
+  using GravE = Eigen::Matrix<double, NV, 1>;
+
+  ElementAssembly(Element element, std::vector<std::vector<int>> coords, const MassE& m,
+                  const GravE& gravity, double alpha, double beta)
+      : element_(std::move(element)), coords_(std::move(coords)), m_(m), gravity_(gravity),
+        alpha_(alpha), beta_(beta) {}
+
+  const std::vector<std::vector<int>>& coordinates() const { return coords_; }
+  const Element& element() const { return element_; }
+
+  VecE gather(const CRefVec& x, size_t e) const {
+    VecE out;
+    const auto& c = coords_[e];
+    for (int k = 0; k < 3 * NV; ++k) out[k] = x[c[k]];
+    return out;
+  }
+
+  // Gravity, elastic and damping forces.
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
+    MatE K;
+    for (size_t e = 0; e < coords_.size(); ++e) {
+      VecE Qe;
+      for (int i = 0; i < NV; ++i) Qe.template segment<3>(3 * i) = gravity_[i] * g;
+      if (beta_ != 0.0) K.setZero();
+      element_.addForce(gather(q, e), Qe, beta_ != 0.0 ? &K : nullptr, 1.0);
+      if (alpha_ != 0.0 || beta_ != 0.0) {
+        const VecE ve = gather(v, e);
+        Qe -= alpha_ * massTimes(ve);
+        if (beta_ != 0.0) Qe.noalias() -= beta_ * K * ve;
+      }
+      scatterAdd(Qe, e, Q);
+    }
+  }
+
+  void addMassTimes(const CRefVec& a, RefVec out) const {
+    for (size_t e = 0; e < coords_.size(); ++e) scatterAdd(massTimes(gather(a, e)), e, out);
+  }
+
+  // (cM + cC alpha) M_e + (cK + cC beta) K_e per element; the q-derivative of the damping
+  // force beta K(q) v is left out of the Newton matrix (it changes convergence, not results).
+  void addIterationMatrix(const CRefVec& q, double cM, double cK, double cC,
+                          std::vector<MatX>& blocks) const {
+    const double cm = cM + cC * alpha_, ck = cK + cC * beta_;
+    MatE K;
+    VecE unused = VecE::Zero();
+    for (size_t e = 0; e < coords_.size(); ++e) {
+      Eigen::Ref<MatX> B = blocks[e];
+      for (int i = 0; i < NV; ++i)
+        for (int j = 0; j < NV; ++j)
+          if (m_(i, j) != 0.0) B.block<3, 3>(3 * i, 3 * j).diagonal().array() += cm * m_(i, j);
+      if (ck == 0.0) continue;
+      K.setZero();
+      element_.addForce(gather(q, e), unused, &K, ck);
+      B += K;
+    }
+  }
+
+  double kineticEnergy(const CRefVec& v) const {
+    double T = 0;
+    for (size_t e = 0; e < coords_.size(); ++e) {
+      const VecE ve = gather(v, e);
+      T += 0.5 * ve.dot(massTimes(ve));
+    }
+    return T;
+  }
+
+  double potentialEnergy(const CRefVec& q, const Vec3& g) const {
+    double V = 0;
+    for (size_t e = 0; e < coords_.size(); ++e) {
+      const VecE qe = gather(q, e);
+      for (int i = 0; i < NV; ++i) V -= gravity_[i] * g.dot(qe.template segment<3>(3 * i));
+    }
+    return V;
+  }
+
+  double strainEnergy(const CRefVec& q) const {
+    double U = 0;
+    for (size_t e = 0; e < coords_.size(); ++e) U += element_.energy(gather(q, e));
+    return U;
+  }
+
+ private:
+  VecE massTimes(const VecE& x) const {
+    VecE out = VecE::Zero();
+    for (int i = 0; i < NV; ++i)
+      for (int j = 0; j < NV; ++j)
+        if (m_(i, j) != 0.0) out.template segment<3>(3 * i) += m_(i, j) * x.template segment<3>(3 * j);
+    return out;
+  }
+  void scatterAdd(const VecE& f, size_t e, RefVec out) const {
+    const auto& c = coords_[e];
+    for (int k = 0; k < 3 * NV; ++k) out[c[k]] += f[k];
+  }
+
+  Element element_;
+  std::vector<std::vector<int>> coords_;
+  MassE m_;
+  GravE gravity_;
+  double alpha_, beta_;
+};
+
+}  // namespace flexmbd
