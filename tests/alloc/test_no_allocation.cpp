@@ -1,7 +1,7 @@
 // House rule: no heap allocation inside a time step (sizes and patterns are fixed at compile
 // time). This binary is linked with -Wl,--wrap=malloc so that every malloc of the project's
 // code (Eigen included) is counted; the steps of a model with every joint and force type are
-// run after a warm-up and must allocate nothing.
+// run after a warm-up and must allocate nothing; ANCF cable, beam and plate bodies included.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -30,7 +30,14 @@ const char* kEverything = R"J({
     {"name": "c", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 2, 0]},
     {"name": "d", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 4, 0]},
     {"name": "e", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 6, 0]},
-    {"name": "f", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 8, 0]}],
+    {"name": "f", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1], "position": [0, 8, 0]},
+    {"name": "cable", "type": "beam", "from": [0, 0, -1], "to": [1, 0, -1], "section": {"shape": "circle", "diameter": 0.01},
+     "material": {"density": 7800, "youngs_modulus": 1e9, "damping": {"stiffness_proportional": 1e-4}},
+     "formulation": {"type": "ancf-cable", "elements": 3}},
+    {"name": "bar", "type": "beam", "from": [0, 0, -2], "to": [1, 0, -2], "section": {"shape": "circle", "diameter": 0.01},
+     "material": {"density": 7800, "youngs_modulus": 1e9}, "formulation": {"type": "ancf-beam", "elements": 2}},
+    {"name": "sheet", "type": "plate", "origin": [0, 0, -3], "u": [0.2, 0, 0], "v": [0, 0.2, 0], "thickness": 0.002,
+     "material": {"density": 7800, "youngs_modulus": 1e9}, "formulation": {"type": "ancf-plate", "elements": [2, 2]}}],
   "joints": [
     {"name": "j1", "type": "revolute", "axis": [0, 1, 0], "a": {"body": "a", "point": [-1, 0, 0]}, "b": {"body": "ground"}},
     {"name": "j2", "type": "spherical", "a": {"body": "b", "point": [-0.5, 0, 0]}, "b": {"body": "a"}},
@@ -39,12 +46,18 @@ const char* kEverything = R"J({
     {"name": "j5", "type": "cylindrical", "axis": [0, 0, 1], "a": {"body": "d"}, "b": {"body": "ground"}},
     {"name": "j6", "type": "revolute", "axis": [0, 0, 1], "a": {"body": "e"}, "b": {"body": "ground"}},
     {"name": "j7", "type": "motion", "dof": "rz", "value": "2*t", "a": {"body": "e"}, "b": {"body": "ground"}},
-    {"name": "j8", "type": "fixed", "a": {"body": "f"}, "b": {"body": "e", "point": [0, 2, 0]}}],
+    {"name": "j8", "type": "fixed", "a": {"body": "f"}, "b": {"body": "e", "point": [0, 2, 0]}},
+    {"name": "j9", "type": "fixed", "a": {"body": "cable", "s": 0}, "b": {"body": "ground"}},
+    {"name": "j10", "type": "fixed", "a": {"body": "bar", "s": 0}, "b": {"body": "ground"}},
+    {"name": "j11", "type": "spherical", "a": {"body": "sheet", "uv": [0, 0]}, "b": {"body": "ground"}},
+    {"name": "j12", "type": "spherical", "a": {"body": "sheet", "uv": [1, 0]}, "b": {"body": "ground"}}],
   "forces": [
     {"name": "f1", "type": "point_force", "at": {"body": "b", "point": [0.5, 0, 0]}, "direction": [0, 0, 1], "value": "sin(3*t)"},
     {"name": "f2", "type": "torque", "at": {"body": "d"}, "axis": [0, 0, 1], "value": "0.5"},
     {"name": "f3", "type": "spring_damper", "a": {"body": "b"}, "b": {"body": "ground", "point": [2, 0, 1]},
-     "stiffness": 100, "damping": 1}],
+     "stiffness": 100, "damping": 1},
+    {"name": "f4", "type": "point_force", "at": {"body": "cable", "s": 1}, "direction": [0, 0, 1], "value": "sin(t)"},
+    {"name": "f5", "type": "torque", "at": {"body": "bar", "s": 1}, "axis": [0, 1, 0], "value": "0.1"}],
   "sensors": [{"name": "e", "type": "energy"}, {"name": "r", "type": "reaction", "joint": "j8"},
               {"name": "p", "type": "position", "at": {"body": "b"}},
               {"name": "v", "type": "velocity", "at": {"body": "b"}},
@@ -59,9 +72,11 @@ TEST_P(NoAllocation, StepsDoNotAllocate) {
   State s;
   consistentInitialConditions(sim->system(), s, "klu");
   integrator->initialize(sim->system(), s);
-  for (int i = 0; i < 10; ++i) integrator->step(sim->system(), s, 1e-3);
+  // The explicit ABM needs a tiny step for the ANCF beam's and plate's thickness modes.
+  const double h = std::string(GetParam()) == "hht" ? 1e-3 : 1e-9;
+  for (int i = 0; i < 10; ++i) integrator->step(sim->system(), s, h);
   const long before = g_mallocs.load();
-  for (int i = 0; i < 50; ++i) integrator->step(sim->system(), s, 1e-3);
+  for (int i = 0; i < 50; ++i) integrator->step(sim->system(), s, h);
   EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 50 steps of " << GetParam();
 }
 
