@@ -130,12 +130,8 @@ TEST(AncfBeam, PureEndMomentRollsItIntoACircle) {
   EXPECT_NEAR(half[2], 2 / M_PI, 2e-3);
 }
 
-TEST(AncfBeam, CantileverFrequenciesMatchEulerBernoulli) {
-  // Reference: w_1 = 1.875104^2 sqrt(EI / (rho A L^4)) (Euler-Bernoulli). Rotary inertia and
-  // shear (Timoshenko) lower it by ~1e-4 at L/h = 100; the mesh error raises it (16
-  // elements: +5e-4, the same stiffening the static test shows at coarse meshes).
-  auto sim = test::build(cantilever(32, "", "{}"));
-  MultibodySystem& sys = sim->system();
+// Lowest nonzero natural frequency (rad/s) of the linearized, constrained system.
+double firstFrequency(MultibodySystem& sys) {
   State s;
   consistentInitialConditions(sys, s, "klu");
   const int n = sys.numCoordinates(), m = sys.numConstraints();
@@ -148,7 +144,43 @@ TEST(AncfBeam, CantileverFrequenciesMatchEulerBernoulli) {
   const MatX N = MatX(qr.householderQ()).rightCols(n - qr.rank());
   const MatX Kr = N.transpose() * K * N, Mr = N.transpose() * A.topLeftCorner(n, n) * N;
   Eigen::GeneralizedSelfAdjointEigenSolver<MatX> es(0.5 * (Kr + Kr.transpose()), 0.5 * (Mr + Mr.transpose()));
-  const double w1 = std::sqrt(es.eigenvalues()[0]);
+  for (int i = 0; i < es.eigenvalues().size(); ++i)
+    if (es.eigenvalues()[i] > 1e-3) return std::sqrt(es.eigenvalues()[i]);
+  return 0;
+}
+
+TEST(AncfBeam, CantileverWithTipMassMatchesTheFrequencyEquation) {
+  // Reference: 1 + cos(b) cosh(b) + mu b (cos(b) sinh(b) - sin(b) cosh(b)) = 0, b = beta L,
+  // mu = tip mass / beam mass (Euler-Bernoulli); the tip mass is a rigid ball welded to the
+  // tip, its rotary inertia negligible. Timoshenko effects are ~1e-4 at L/h = 100.
+  const double m_beam = 7800 * 1e-4, mu = 0.5 / m_beam;
+  auto g = [&](double b) {
+    return 1 + std::cos(b) * std::cosh(b) + mu * b * (std::cos(b) * std::sinh(b) - std::sin(b) * std::cosh(b));
+  };
+  double lo = 0.1, hi = 1.875;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    ((g(lo) > 0) == (g(mid) > 0) ? lo : hi) = mid;
+  }
+  const double b1 = 0.5 * (lo + hi);
+  auto sim = test::build(R"J({"gravity": [0, 0, 0],
+    "bodies": [{"name": "bar", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
+      "section": {"shape": "rectangle", "width": 0.01, "height": 0.01},
+      "material": {"density": 7800, "youngs_modulus": 2e11, "poisson_ratio": 0.3},
+      "formulation": {"type": "ancf-beam", "elements": 16}},
+      {"name": "ball", "type": "rigid", "mass": 0.5, "inertia": [1e-9, 1e-9, 1e-9], "position": [1, 0, 0]}],
+    "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "bar", "s": 0}, "b": {"body": "ground"}},
+               {"name": "weld", "type": "fixed", "a": {"body": "ball"}, "b": {"body": "bar", "s": 1}}]})J");
+  const double w = firstFrequency(sim->system());
+  EXPECT_NEAR(w / (b1 * b1 * std::sqrt(kEI / (7800 * 1e-4))), 1.0, 3e-4);
+}
+
+TEST(AncfBeam, CantileverFrequenciesMatchEulerBernoulli) {
+  // Reference: w_1 = 1.875104^2 sqrt(EI / (rho A L^4)) (Euler-Bernoulli). Rotary inertia and
+  // shear (Timoshenko) lower it by ~1e-4 at L/h = 100; the mesh error raises it (16
+  // elements: +5e-4, the same stiffening the static test shows at coarse meshes).
+  auto sim = test::build(cantilever(32, "", "{}"));
+  const double w1 = firstFrequency(sim->system());
   const double ratio = w1 / (1.875104 * 1.875104 * std::sqrt(kEI / (7800 * 1e-4)));
   EXPECT_NEAR(ratio, 1.0, 2e-4);
 }
