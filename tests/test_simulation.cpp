@@ -58,7 +58,7 @@ TEST(Simulation, OutputStepAndStepAreHonoured) {
   ASSERT_EQ(r.status, "ok");
   ASSERT_EQ(ts.size(), 11u);
   for (size_t i = 0; i < ts.size(); ++i) EXPECT_NEAR(ts[i], 0.05 * i, 1e-12);
-  EXPECT_EQ(r.stats.steps, 500);
+  EXPECT_EQ(r.stats.steps, 504);  // 500 steps, the first as 5 HHT soft-start pieces
 }
 
 TEST(Simulation, UnavailableIntegratorIsAModelError) {

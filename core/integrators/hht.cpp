@@ -93,14 +93,26 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
 }
 
 void Hht::step(Dae& dae, State& s, double h) {
-  // Try the step; on failure split it in halves, recursively, up to max_halvings levels.
+  // Try the step; on failure split it in halves, recursively, up to max_halvings levels
+  // (the soft-start pieces count as levels already used).
   struct Pending {
     double h;
     int level;
   };
   Pending stack[64];
   int top = 0;
-  stack[top++] = {h, 0};
+  if (stats_.steps == 0) {
+    // Soft start: the run's first step as h/16, h/16, h/8, h/4, h/2 (pushed last-first). From
+    // rest, the free-fall prediction of the first step is far from the stiff response near
+    // supports, and full steps there overshoot on fine ANCF meshes.
+    stack[top++] = {h / 2, 1};
+    stack[top++] = {h / 4, 2};
+    stack[top++] = {h / 8, 3};
+    stack[top++] = {h / 16, 4};
+    stack[top++] = {h / 16, 4};
+  } else {
+    stack[top++] = {h, 0};
+  }
   while (top > 0) {
     const Pending p = stack[--top];
     saved_ = s;

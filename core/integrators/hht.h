@@ -8,7 +8,8 @@
 // cC = (1 + alpha) gamma h, cL = 1 + alpha. A Newton correction that increases the residual
 // norm is halved (backtracking, up to 6 times per step: the first iterations on very stiff
 // meshes overshoot otherwise). A step whose Newton iteration does not converge is retried with
-// half the step (up to max_halvings times), then fails.
+// half the step (up to max_halvings times), then fails. The run's first step is taken in
+// pieces h/16, h/16, h/8, h/4, h/2 (soft start).
 #pragma once
 
 #include "integrators/integrator.h"

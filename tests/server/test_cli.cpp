@@ -58,7 +58,8 @@ TEST(Cli, RunWritesCsvAndEndsWithAJsonSummary) {
   const Result r = runCli("run " + kModels + "/pendulum.json --out " + csv + " --t-end 0.1 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string summary = lastLine(r.err);
-  EXPECT_EQ(summary.rfind("{\"status\":\"ok\",\"steps\":100,\"cpu_s\":", 0), 0u) << summary;
+  // 100 steps of 1 ms, the first of them taken as 5 soft-start pieces by HHT: 104 accepted.
+  EXPECT_EQ(summary.rfind("{\"status\":\"ok\",\"steps\":104,\"cpu_s\":", 0), 0u) << summary;
   EXPECT_NE(summary.find("\"t\":0.1,"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"rtf\":"), std::string::npos) << summary;
   const std::string text = slurp(csv);
