@@ -6,12 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
-
-#include "analysis/initial_conditions.h"
 #include "bodies/ancf/beam_element.h"
 #include "support/fixture.h"
+#include "support/frequencies.h"
 
 namespace flexmbd {
 namespace {
@@ -130,25 +127,6 @@ TEST(AncfBeam, PureEndMomentRollsItIntoACircle) {
   EXPECT_NEAR(half[2], 2 / M_PI, 2e-3);
 }
 
-// Lowest nonzero natural frequency (rad/s) of the linearized, constrained system.
-double firstFrequency(MultibodySystem& sys) {
-  State s;
-  consistentInitialConditions(sys, s, "klu");
-  const int n = sys.numCoordinates(), m = sys.numConstraints();
-  sys.evaluate(0, s.q, VecX::Zero(n));
-  sys.assembleKkt(VecX::Zero(n), s.lambda, {0, 1, 0, 1});
-  const MatX K = MatX(sys.kkt()).topLeftCorner(n, n);
-  sys.assembleKkt(VecX::Zero(n), s.lambda, {1, 0, 0, 1});
-  const MatX A = MatX(sys.kkt());
-  Eigen::ColPivHouseholderQR<MatX> qr(MatX(A.bottomLeftCorner(m, n)).transpose());
-  const MatX N = MatX(qr.householderQ()).rightCols(n - qr.rank());
-  const MatX Kr = N.transpose() * K * N, Mr = N.transpose() * A.topLeftCorner(n, n) * N;
-  Eigen::GeneralizedSelfAdjointEigenSolver<MatX> es(0.5 * (Kr + Kr.transpose()), 0.5 * (Mr + Mr.transpose()));
-  for (int i = 0; i < es.eigenvalues().size(); ++i)
-    if (es.eigenvalues()[i] > 1e-3) return std::sqrt(es.eigenvalues()[i]);
-  return 0;
-}
-
 TEST(AncfBeam, CantileverWithTipMassMatchesTheFrequencyEquation) {
   // Reference: 1 + cos(b) cosh(b) + mu b (cos(b) sinh(b) - sin(b) cosh(b)) = 0, b = beta L,
   // mu = tip mass / beam mass (Euler-Bernoulli); the tip mass is a rigid ball welded to the
@@ -171,7 +149,7 @@ TEST(AncfBeam, CantileverWithTipMassMatchesTheFrequencyEquation) {
       {"name": "ball", "type": "rigid", "mass": 0.5, "inertia": [1e-9, 1e-9, 1e-9], "position": [1, 0, 0]}],
     "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "bar", "s": 0}, "b": {"body": "ground"}},
                {"name": "weld", "type": "fixed", "a": {"body": "ball"}, "b": {"body": "bar", "s": 1}}]})J");
-  const double w = firstFrequency(sim->system());
+  const double w = test::naturalFrequencies(sim->system())[0];
   EXPECT_NEAR(w / (b1 * b1 * std::sqrt(kEI / (7800 * 1e-4))), 1.0, 3e-4);
 }
 
@@ -180,7 +158,7 @@ TEST(AncfBeam, CantileverFrequenciesMatchEulerBernoulli) {
   // shear (Timoshenko) lower it by ~1e-4 at L/h = 100; the mesh error raises it (16
   // elements: +5e-4, the same stiffening the static test shows at coarse meshes).
   auto sim = test::build(cantilever(32, "", "{}"));
-  const double w1 = firstFrequency(sim->system());
+  const double w1 = test::naturalFrequencies(sim->system())[0];
   const double ratio = w1 / (1.875104 * 1.875104 * std::sqrt(kEI / (7800 * 1e-4)));
   EXPECT_NEAR(ratio, 1.0, 2e-4);
 }

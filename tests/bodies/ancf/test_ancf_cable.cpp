@@ -6,12 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
-
-#include "analysis/initial_conditions.h"
 #include "bodies/ancf/cable_element.h"
 #include "support/fixture.h"
+#include "support/frequencies.h"
 
 namespace flexmbd {
 namespace {
@@ -164,36 +161,13 @@ TEST(AncfCable, PureEndMomentRollsItIntoACircle) {
   EXPECT_NEAR(half[2], 2 / M_PI, 1e-3);
 }
 
-// Natural frequencies (rad/s) of the linearized, constrained system at its initial state:
-// eigenvalues of (N^T K N, N^T M N) with N a basis of the null space of Phi_q.
-std::vector<double> frequencies(MultibodySystem& sys) {
-  State s;
-  consistentInitialConditions(sys, s, "klu");
-  const int n = sys.numCoordinates(), m = sys.numConstraints();
-  sys.evaluate(0, s.q, VecX::Zero(n));
-  sys.assembleKkt(VecX::Zero(n), s.lambda, {0, 1, 0, 1});
-  const MatX K = MatX(sys.kkt()).topLeftCorner(n, n);
-  sys.assembleKkt(VecX::Zero(n), s.lambda, {1, 0, 0, 1});
-  const MatX A = MatX(sys.kkt());
-  const MatX M = A.topLeftCorner(n, n), Jc = A.bottomLeftCorner(m, n);
-  Eigen::ColPivHouseholderQR<MatX> qr(Jc.transpose());
-  const MatX Q = qr.householderQ();
-  const MatX N = Q.rightCols(n - qr.rank());
-  const MatX Kr = N.transpose() * K * N, Mr = N.transpose() * M * N;
-  Eigen::GeneralizedSelfAdjointEigenSolver<MatX> es(0.5 * (Kr + Kr.transpose()), 0.5 * (Mr + Mr.transpose()));
-  std::vector<double> w;
-  for (int i = 0; i < es.eigenvalues().size(); ++i)
-    if (es.eigenvalues()[i] > 1e-3) w.push_back(std::sqrt(es.eigenvalues()[i]));
-  return w;
-}
-
 TEST(AncfCable, CantileverFrequenciesMatchEulerBernoulli) {
   // Reference: w_i = (beta_i L)^2 sqrt(EI / (rho A L^4)), beta_1 L = 1.875104, beta_2 L = 4.694091.
   // Each bending mode appears twice (two transverse directions); the square section makes
   // them equal.
   const double scale = std::sqrt(kEI / (kRho * kA));
   auto sim = test::build(cantilever(16, "", "{}"));
-  const auto w = frequencies(sim->system());
+  const auto w = test::naturalFrequencies(sim->system());
   ASSERT_GE(w.size(), 4u);
   EXPECT_NEAR(w[0] / (1.875104 * 1.875104 * scale), 1.0, 1e-4);
   EXPECT_NEAR(w[1] / (1.875104 * 1.875104 * scale), 1.0, 1e-4);
@@ -221,7 +195,7 @@ TEST(AncfCable, CantileverWithTipMassMatchesTheFrequencyEquation) {
       {"name": "ball", "type": "rigid", "mass": 0.5, "inertia": [1e-9, 1e-9, 1e-9], "position": [1, 0, 0]}],
     "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "beam", "s": 0}, "b": {"body": "ground"}},
                {"name": "weld", "type": "fixed", "a": {"body": "ball"}, "b": {"body": "beam", "s": 1}}]})J");
-  const auto w = frequencies(sim->system());
+  const auto w = test::naturalFrequencies(sim->system());
   ASSERT_FALSE(w.empty());
   EXPECT_NEAR(w[0] / (b1 * b1 * std::sqrt(kEI / (kRho * kA))), 1.0, 1e-4);
 }

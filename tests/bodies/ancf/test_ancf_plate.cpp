@@ -7,13 +7,10 @@
 #include <random>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
-
-#include "analysis/initial_conditions.h"
 #include "bodies/ancf/adini.h"
 #include "bodies/ancf/plate_element.h"
 #include "support/fixture.h"
+#include "support/frequencies.h"
 
 namespace flexmbd {
 namespace {
@@ -122,22 +119,10 @@ const double kD = 2e11 * 1e-6 / (12 * (1 - 0.09)), kRhoT = 7800 * 0.01;
 TEST(AncfPlate, SimplySupportedSquarePlateFirstFrequencyMatchesKirchhoff) {
   // Reference: Kirchhoff, w_11 = pi^2 (1/a^2 + 1/b^2) sqrt(D / (rho t)) = 302.5 rad/s.
   auto sim = test::build(supportedPlate(8, "{}", "[0, 0, 0]"));
-  MultibodySystem& sys = sim->system();
-  State s;
-  consistentInitialConditions(sys, s, "klu");
-  const int n = sys.numCoordinates(), m = sys.numConstraints();
-  sys.evaluate(0, s.q, VecX::Zero(n));
-  sys.assembleKkt(VecX::Zero(n), s.lambda, {0, 1, 0, 1});
-  const MatX K = MatX(sys.kkt()).topLeftCorner(n, n);
-  sys.assembleKkt(VecX::Zero(n), s.lambda, {1, 0, 0, 1});
-  const MatX A = MatX(sys.kkt());
-  Eigen::ColPivHouseholderQR<MatX> qr(MatX(A.bottomLeftCorner(m, n)).transpose());
-  const MatX N = MatX(qr.householderQ()).rightCols(n - qr.rank());
-  const MatX Kr = N.transpose() * K * N, Mr = N.transpose() * A.topLeftCorner(n, n) * N;
-  Eigen::GeneralizedSelfAdjointEigenSolver<MatX> es(0.5 * (Kr + Kr.transpose()), 0.5 * (Mr + Mr.transpose()));
+  const std::vector<double> w = test::naturalFrequencies(sim->system(), 0.0);
   const double w11 = 2 * M_PI * M_PI * std::sqrt(kD / kRhoT);
-  EXPECT_GT(es.eigenvalues()[0], 0.0);
-  EXPECT_NEAR(std::sqrt(es.eigenvalues()[0]) / w11, 1.0, 1e-2);
+  ASSERT_FALSE(w.empty());
+  EXPECT_NEAR(w[0] / w11, 1.0, 1e-2);
 }
 
 TEST(AncfPlate, SimplySupportedSquarePlateSagsAsKirchhoffSays) {
