@@ -45,8 +45,8 @@ ElementAssembly<BeamElement, 8> AncfBeam::assemble(const BeamData& d) {
 }
 
 AncfBeam::AncfBeam(std::string name, const BeamData& d)
-    : Body(std::move(name)), d_(d), ne_(d.elements), L_((d.to - d.from).norm() / d.elements),
-      elements_(assemble(d)) {}
+    : ElementBody(std::move(name), assemble(d)), d_(d), ne_(d.elements),
+      L_((d.to - d.from).norm() / d.elements) {}
 
 void AncfBeam::initialState(RefVec q, RefVec v) const {
   const Vec3 axis = d_.to - d_.from, mid = 0.5 * (d_.from + d_.to);

@@ -33,8 +33,8 @@ ElementAssembly<CableElement, 4> AncfCable::assemble(const CableData& d) {
 }
 
 AncfCable::AncfCable(std::string name, const CableData& d)
-    : Body(std::move(name)), d_(d), ne_(d.elements), L_((d.to - d.from).norm() / d.elements),
-      elements_(assemble(d)) {}
+    : ElementBody(std::move(name), assemble(d)), d_(d), ne_(d.elements),
+      L_((d.to - d.from).norm() / d.elements) {}
 
 void AncfCable::initialState(RefVec q, RefVec v) const {
   const Vec3 axis = d_.to - d_.from, t = axis.normalized();

@@ -24,7 +24,7 @@ struct CableData {
   Vec3 v0 = Vec3::Zero(), omega0 = Vec3::Zero();  // initial rigid motion about the midpoint
 };
 
-class AncfCable final : public Body {
+class AncfCable final : public ElementBody<CableElement, 4> {
  public:
   AncfCable(std::string name, const CableData& d);
 
@@ -45,26 +45,6 @@ class AncfCable final : public Body {
   void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
   bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const override;
 
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override {
-    elements_.addForces(q, v, g, Q);
-  }
-  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const override {
-    elements_.addMassTimes(a, out);
-  }
-  std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
-  void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
-                          double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override {
-    elements_.addIterationMatrix(q, cM, cK, cC, blocks);
-  }
-
-  double kineticEnergy(const CRefVec&, const CRefVec& v) const override {
-    return elements_.kineticEnergy(v);
-  }
-  double potentialEnergy(const CRefVec& q, const Vec3& g) const override {
-    return elements_.potentialEnergy(q, g);
-  }
-  double strainEnergy(const CRefVec& q) const override { return elements_.strainEnergy(q); }
 
   int elements() const { return ne_; }
 
@@ -79,7 +59,6 @@ class AncfCable final : public Body {
   CableData d_;
   int ne_;
   double L_;  // element length (m)
-  ElementAssembly<CableElement, 4> elements_;
   std::vector<Marker> markers_;
 };
 

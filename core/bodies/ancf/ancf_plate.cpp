@@ -44,8 +44,8 @@ ElementAssembly<PlateElement, 16> AncfPlate::assemble(const PlateData& d) {
 }
 
 AncfPlate::AncfPlate(std::string name, const PlateData& d)
-    : Body(std::move(name)), d_(d), dx_(d.u.norm() / d.nu), dy_(d.v.norm() / d.nv),
-      elements_(assemble(d)) {
+    : ElementBody(std::move(name), assemble(d)), d_(d), dx_(d.u.norm() / d.nu),
+      dy_(d.v.norm() / d.nv) {
   frame_ << d.u.normalized(), d.v.normalized(), d.u.cross(d.v).normalized();
 }
 

@@ -22,7 +22,7 @@ struct PlateData {
   Vec3 v0 = Vec3::Zero(), omega0 = Vec3::Zero();
 };
 
-class AncfPlate final : public Body {
+class AncfPlate final : public ElementBody<PlateElement, 16> {
  public:
   AncfPlate(std::string name, const PlateData& d);
 
@@ -46,26 +46,6 @@ class AncfPlate final : public Body {
   void angularJacobian(int marker, const CRefVec& q, RefMat Jw) const override;
   void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
 
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override {
-    elements_.addForces(q, v, g, Q);
-  }
-  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const override {
-    elements_.addMassTimes(a, out);
-  }
-  std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
-  void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
-                          double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override {
-    elements_.addIterationMatrix(q, cM, cK, cC, blocks);
-  }
-
-  double kineticEnergy(const CRefVec&, const CRefVec& v) const override {
-    return elements_.kineticEnergy(v);
-  }
-  double potentialEnergy(const CRefVec& q, const Vec3& g) const override {
-    return elements_.potentialEnergy(q, g);
-  }
-  double strainEnergy(const CRefVec& q) const override { return elements_.strainEnergy(q); }
 
  private:
   struct Marker {
@@ -85,7 +65,6 @@ class AncfPlate final : public Body {
   PlateData d_;
   Mat3 frame_;
   double dx_, dy_;
-  ElementAssembly<PlateElement, 16> elements_;
   std::vector<Marker> markers_;
 };
 

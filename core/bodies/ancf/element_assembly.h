@@ -117,4 +117,34 @@ class ElementAssembly {
   double alpha_, beta_;
 };
 
+// A body made of such elements: the Body overrides that are element loops, in one place.
+template <class Element, int NV>
+class ElementBody : public Body {
+ public:
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override {
+    elements_.addForces(q, v, g, Q);
+  }
+  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const override {
+    elements_.addMassTimes(a, out);
+  }
+  std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
+  void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
+                          double cM, double cK, double cC,
+                          std::vector<MatX>& blocks) const override {
+    elements_.addIterationMatrix(q, cM, cK, cC, blocks);
+  }
+  double kineticEnergy(const CRefVec&, const CRefVec& v) const override {
+    return elements_.kineticEnergy(v);
+  }
+  double potentialEnergy(const CRefVec& q, const Vec3& g) const override {
+    return elements_.potentialEnergy(q, g);
+  }
+  double strainEnergy(const CRefVec& q) const override { return elements_.strainEnergy(q); }
+
+ protected:
+  ElementBody(std::string name, ElementAssembly<Element, NV> elements)
+      : Body(std::move(name)), elements_(std::move(elements)) {}
+  ElementAssembly<Element, NV> elements_;
+};
+
 }  // namespace flexmbd
