@@ -71,15 +71,13 @@ void stepCable(benchmark::State& st) {
   st.counters["elements"] = n;
 }
 
-// One element's elastic force (and, with state.range(0) = 1, its tangent stiffness) at a
-// bent configuration: the hot loop of ANCF bodies.
-void cableElementForce(benchmark::State& st) {
-  const CableElement el(1.0 / 64, 2e7, 166.67);
-  Vec12 e;
-  e << 0, 0, 0, 1, 0, 0.1, 1.0 / 64, 0, 0.001, 0.99, 0.01, 0.12;
+// One element's elastic force (and, with state.range(0) = 1, its tangent stiffness) at the
+// bent configuration e: the hot loop of ANCF bodies.
+template <class Element, class VecE>
+void elementKernel(benchmark::State& st, const Element& el, const VecE& e) {
   const bool with_k = st.range(0) == 1;
-  Vec12 Q;
-  Mat12 K;
+  VecE Q;
+  Eigen::Matrix<double, VecE::RowsAtCompileTime, VecE::RowsAtCompileTime> K;
   for (auto _ : st) {
     Q.setZero();
     K.setZero();
@@ -89,42 +87,28 @@ void cableElementForce(benchmark::State& st) {
   }
 }
 
-// The same for the fully parameterized beam element (24 coordinates).
+void cableElementForce(benchmark::State& st) {
+  Vec12 e;
+  e << 0, 0, 0, 1, 0, 0.1, 1.0 / 64, 0, 0.001, 0.99, 0.01, 0.12;
+  elementKernel(st, CableElement(1.0 / 64, 2e7, 166.67), e);
+}
+
+// The fully parameterized beam element (24 coordinates).
 void beamElementForce(benchmark::State& st) {
-  const BeamElement el(1.0 / 64, BeamSection{2e7, 166.67, 166.67, 280, 6.4e6, 7.7e6});
   Vec24 e;
   e << 0, 0, 0, 1, 0, 0.1, 0, 1, 0, -0.1, 0, 1, 1.0 / 64, 0, 0.001, 0.99, 0.01, 0.12, 0, 1, 0.01,
       -0.12, 0, 0.99;
-  const bool with_k = st.range(0) == 1;
-  Vec24 Q;
-  Mat24 K;
-  for (auto _ : st) {
-    Q.setZero();
-    K.setZero();
-    el.addForce(e, Q, with_k ? &K : nullptr, 1.0);
-    benchmark::DoNotOptimize(Q.data());
-    benchmark::DoNotOptimize(K.data());
-  }
+  elementKernel(st, BeamElement(1.0 / 64, BeamSection{2e7, 166.67, 166.67, 280, 6.4e6, 7.7e6}), e);
 }
 
-// The same for the 4-node plate element (48 coordinates).
+// The 4-node plate element (48 coordinates).
 void plateElementForce(benchmark::State& st) {
-  const PlateElement el(0.075, 0.075, 0.001, 2e11, 0.3);
   Vec48 e;
   for (int c = 0; c < 4; ++c) {
     const double x = (c == 1 || c == 2) ? 0.075 : 0.0, y = c >= 2 ? 0.075 : 0.0;
     e.segment<12>(12 * c) << x, y, 0.001 * x * y, 1, 0, 0.01, 0, 1, 0.02, -0.01, -0.02, 1;
   }
-  const bool with_k = st.range(0) == 1;
-  Vec48 Q;
-  Mat48 K;
-  for (auto _ : st) {
-    Q.setZero();
-    K.setZero();
-    el.addForce(e, Q, with_k ? &K : nullptr, 1.0);
-    benchmark::DoNotOptimize(Q.data());
-    benchmark::DoNotOptimize(K.data());
-  }
+  elementKernel(st, PlateElement(0.075, 0.075, 0.001, 2e11, 0.3), e);
 }
 
 }  // namespace
