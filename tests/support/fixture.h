@@ -118,3 +118,34 @@ inline void checkSystemJacobians(MultibodySystem& sys, double perturbation = 0.0
 }
 
 }  // namespace flexmbd::test
+
+namespace flexmbd::test {
+
+// An element's analytic force Q = -dU/de and tangent K = d2U/de2 at e, with their central
+// difference references: grad from the energy, hess from the force.
+struct ElementDerivatives {
+  Eigen::VectorXd Q, grad;
+  Eigen::MatrixXd K, hess;
+};
+
+template <class Element, class VecE>
+ElementDerivatives elementDerivatives(const Element& el, const VecE& e, double h = 1e-6) {
+  using MatE = Eigen::Matrix<double, VecE::RowsAtCompileTime, VecE::RowsAtCompileTime>;
+  const int n = static_cast<int>(e.size());
+  VecE Q = VecE::Zero();
+  MatE K = MatE::Zero();
+  el.addForce(e, Q, &K, 1.0);
+  ElementDerivatives d{Q, Eigen::VectorXd(n), K, Eigen::MatrixXd(n, n)};
+  for (int j = 0; j < n; ++j) {
+    VecE ep = e, em = e;
+    ep[j] += h, em[j] -= h;
+    d.grad[j] = (el.energy(ep) - el.energy(em)) / (2 * h);
+    VecE Qp = VecE::Zero(), Qm = VecE::Zero();
+    el.addForce(ep, Qp, nullptr, 1.0);
+    el.addForce(em, Qm, nullptr, 1.0);
+    d.hess.col(j) = -(Qp - Qm) / (2 * h);
+  }
+  return d;
+}
+
+}  // namespace flexmbd::test

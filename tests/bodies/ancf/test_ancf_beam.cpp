@@ -48,23 +48,9 @@ TEST(AncfBeam, ElasticForceIsMinusTheEnergyGradientAndTheTangentItsHessian) {
   Vec24 e;
   e << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.25, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
   for (int i = 0; i < 24; ++i) e[i] += 0.05 * u(rng);
-  Vec24 Q = Vec24::Zero();
-  Mat24 K = Mat24::Zero();
-  el.addForce(e, Q, &K, 1.0);
-  Vec24 grad;
-  Mat24 hess;
-  const double h = 1e-6;
-  for (int j = 0; j < 24; ++j) {
-    Vec24 ep = e, em = e;
-    ep[j] += h, em[j] -= h;
-    grad[j] = (el.energy(ep) - el.energy(em)) / (2 * h);
-    Vec24 Qp = Vec24::Zero(), Qm = Vec24::Zero();
-    el.addForce(ep, Qp, nullptr, 1.0);
-    el.addForce(em, Qm, nullptr, 1.0);
-    hess.col(j) = -(Qp - Qm) / (2 * h);
-  }
-  EXPECT_LT(test::relError(-Q, grad), 1e-6);
-  EXPECT_LT(test::relError(K, hess), 1e-6);
+  const test::ElementDerivatives d = test::elementDerivatives(el, e);
+  EXPECT_LT(test::relError(-d.Q, d.grad), 1e-6);
+  EXPECT_LT(test::relError(d.K, d.hess), 1e-6);
   // Rigid motion stores no energy: a rotated, translated reference element.
   const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
   Vec24 r;

@@ -37,24 +37,10 @@ TEST(AncfCable, ElasticForceIsMinusTheEnergyGradientAndTheTangentItsHessian) {
   Vec12 e;
   e << 0, 0, 0, 1, 0, 0, 0.25, 0, 0, 1, 0, 0;
   for (int i = 0; i < 12; ++i) e[i] += 0.05 * u(rng);
-  Vec12 Q = Vec12::Zero();
-  Mat12 K = Mat12::Zero();
-  el.addForce(e, Q, &K, 1.0);
-  Vec12 grad;
-  Mat12 hess;
-  const double h = 1e-6;
-  for (int j = 0; j < 12; ++j) {
-    Vec12 ep = e, em = e;
-    ep[j] += h, em[j] -= h;
-    grad[j] = (el.energy(ep) - el.energy(em)) / (2 * h);
-    Vec12 Qp = Vec12::Zero(), Qm = Vec12::Zero();
-    el.addForce(ep, Qp, nullptr, 1.0);
-    el.addForce(em, Qm, nullptr, 1.0);
-    hess.col(j) = -(Qp - Qm) / (2 * h);
-  }
-  EXPECT_LT(test::relError(-Q, grad), 1e-6);
-  EXPECT_LT(test::relError(K, hess), 1e-6);
-  EXPECT_LT(test::relError(K, K.transpose()), 1e-12);
+  const test::ElementDerivatives d = test::elementDerivatives(el, e);
+  EXPECT_LT(test::relError(-d.Q, d.grad), 1e-6);
+  EXPECT_LT(test::relError(d.K, d.hess), 1e-6);
+  EXPECT_LT(test::relError(d.K, d.K.transpose()), 1e-12);
   // A rigid rotation of the straight element stores no energy.
   Vec12 r;
   const Vec3 t = Vec3(1, 2, 2) / 3;

@@ -75,23 +75,9 @@ TEST(AncfPlate, ElasticForceIsMinusTheEnergyGradientAndTheTangentItsHessian) {
   std::uniform_real_distribution<double> u(-1, 1);
   Vec48 e = flat;
   for (int i = 0; i < 48; ++i) e[i] += 0.03 * u(rng);
-  Vec48 Q = Vec48::Zero();
-  Mat48 K = Mat48::Zero();
-  el.addForce(e, Q, &K, 1.0);
-  Vec48 grad;
-  Mat48 hess;
-  const double h = 1e-6;
-  for (int j = 0; j < 48; ++j) {
-    Vec48 ep = e, em = e;
-    ep[j] += h, em[j] -= h;
-    grad[j] = (el.energy(ep) - el.energy(em)) / (2 * h);
-    Vec48 Qp = Vec48::Zero(), Qm = Vec48::Zero();
-    el.addForce(ep, Qp, nullptr, 1.0);
-    el.addForce(em, Qm, nullptr, 1.0);
-    hess.col(j) = -(Qp - Qm) / (2 * h);
-  }
-  EXPECT_LT(test::relError(-Q, grad), 1e-6);
-  EXPECT_LT(test::relError(K, hess), 1e-6);
+  const test::ElementDerivatives d = test::elementDerivatives(el, e);
+  EXPECT_LT(test::relError(-d.Q, d.grad), 1e-6);
+  EXPECT_LT(test::relError(d.K, d.hess), 1e-6);
 }
 
 // A 1 m steel square plate, 10 mm thick, n x n elements, pinned (spherical) at every
