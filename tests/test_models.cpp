@@ -94,12 +94,8 @@ std::vector<std::vector<double>> rowsOf(const std::string& file,
                                         const std::vector<std::pair<std::string, std::string>>& sets) {
   std::string json = test::readModel(file);
   EXPECT_TRUE(io::applyOverrides(json, sets).empty());
-  auto sim = test::build(json);
-  std::vector<std::vector<double>> rows;
-  const RunResult r = sim->run([&](double t, const std::vector<double>& v) {
-    rows.push_back(v);
-    rows.back().insert(rows.back().begin(), t);
-  });
+  RunResult r;
+  const auto rows = test::runRows(json, r);
   EXPECT_EQ(r.status, "ok") << r.error;
   return rows;
 }

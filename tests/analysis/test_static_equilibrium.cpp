@@ -8,21 +8,13 @@
 namespace flexmbd {
 namespace {
 
-std::vector<std::vector<double>> rowsOf(const std::string& json, RunResult& r) {
-  auto sim = test::build(json);
-  std::vector<std::vector<double>> rows;
-  r = sim->run([&](double t, const std::vector<double>& v) {
-    rows.push_back(v);
-    rows.back().insert(rows.back().begin(), t);
-  });
-  return rows;
-}
+using test::runRows;
 
 TEST(StaticEquilibrium, SpringCarriesTheWeightInEqualLoadSteps) {
   // Reference: z = z0 - f m g / k at load factor f (linear spring on a vertical guide); the
   // guide carries no vertical load.
   RunResult r;
-  const auto rows = rowsOf(R"J({"bodies": [{"name": "m", "type": "rigid", "mass": 2.0,
+  const auto rows = runRows(R"J({"bodies": [{"name": "m", "type": "rigid", "mass": 2.0,
       "inertia": [0.01, 0.01, 0.01], "position": [0, 0, -1]}],
     "joints": [{"name": "rail", "type": "prismatic", "axis": [0, 0, 1], "a": {"body": "m"},
                 "b": {"body": "ground"}}],
@@ -46,7 +38,7 @@ TEST(StaticEquilibrium, PendulumReleasedHorizontalHangsDown) {
   // start the tangent stiffness about the hinge is zero (no tension yet): the damped phase
   // must carry the body a quarter turn.
   RunResult r;
-  const auto rows = rowsOf(R"J({"bodies": [{"name": "ball", "type": "rigid", "mass": 1.5,
+  const auto rows = runRows(R"J({"bodies": [{"name": "ball", "type": "rigid", "mass": 1.5,
       "inertia": [0.001, 0.001, 0.001], "position": [1, 0, 0]}],
     "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
                 "a": {"body": "ball", "point": [-1, 0, 0]}, "b": {"body": "ground"}}],
@@ -67,7 +59,7 @@ TEST(StaticEquilibrium, TwoBarTrussUnderAPointLoad) {
   // sin(a) = h / l, solved here by bisection (geometrically nonlinear, exact).
   RunResult r;
   const double k = 2000, F = 150, l0 = std::sqrt(1.0 + 0.25);
-  const auto rows = rowsOf(R"J({"gravity": [0, 0, 0],
+  const auto rows = runRows(R"J({"gravity": [0, 0, 0],
     "bodies": [{"name": "node", "type": "rigid", "mass": 1, "inertia": [0.01, 0.01, 0.01],
                 "position": [0, 0, -0.5]}],
     "joints": [{"name": "plane", "type": "prismatic", "axis": [0, 0, 1], "a": {"body": "node"},
@@ -91,7 +83,7 @@ TEST(StaticEquilibrium, TwoBarTrussUnderAPointLoad) {
 
 TEST(StaticEquilibrium, AFreeBodyUnderGravityHasNoEquilibrium) {
   RunResult r;
-  rowsOf(R"J({"bodies": [{"name": "b", "type": "rigid", "mass": 1, "inertia": [1, 1, 1]}],
+  runRows(R"J({"bodies": [{"name": "b", "type": "rigid", "mass": 1, "inertia": [1, 1, 1]}],
     "solver": {"analysis": "static"}})J", r);
   EXPECT_EQ(r.status, "failed");
   EXPECT_NE(r.error.find("load step 1"), std::string::npos) << r.error;

@@ -9,15 +9,9 @@
 namespace flexmbd {
 namespace {
 
-using test::build;
-
 std::vector<std::vector<double>> rowsOf(const std::string& json) {
-  auto sim = build(json);
-  std::vector<std::vector<double>> rows;
-  const RunResult r = sim->run([&](double t, const std::vector<double>& v) {
-    rows.push_back(v);
-    rows.back().insert(rows.back().begin(), t);
-  });
+  RunResult r;
+  const auto rows = test::runRows(json, r);
   EXPECT_EQ(r.status, "ok") << r.error;
   return rows;
 }

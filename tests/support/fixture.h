@@ -149,3 +149,18 @@ ElementDerivatives elementDerivatives(const Element& el, const VecE& e, double h
 }
 
 }  // namespace flexmbd::test
+
+namespace flexmbd::test {
+
+// Runs an inline model; returns its rows with t first, and the run's result in r.
+inline std::vector<std::vector<double>> runRows(const std::string& json, RunResult& r) {
+  auto sim = build(json);
+  std::vector<std::vector<double>> rows;
+  r = sim->run([&](double t, const std::vector<double>& v) {
+    rows.push_back(v);
+    rows.back().insert(rows.back().begin(), t);
+  });
+  return rows;
+}
+
+}  // namespace flexmbd::test
