@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "bodies/ancf/hermite.h"
-#include "math/euler.h"
 
 namespace flexmbd {
 
@@ -105,42 +104,22 @@ void AncfBeam::kinematics(Quantity what, int marker, const CRefVec& q, const CRe
   const Marker& mk = markers_[marker];
   double w[8];
   weights(what, mk, w);
-  const Vec24 e = element(q, mk.element);
-  x.setZero();
-  for (int i = 0; i < 8; ++i) {
-    x += w[i] * e.segment<3>(3 * i);
-    J.middleCols<3>(3 * i) = w[i] * Mat3::Identity();
-  }
-  Jv.setZero();
+  linearKinematics(w, element(q, mk.element), x, J, Jv);
 }
 
-// omega = (t x t_dot + d1 x d1_dot + d2 x d2_dot) / 2 for the (near-orthonormal) frame.
+// The frame [r_x, r_y, r_z] turns at omega = sum_k d_k x d_k_dot / 2.
 void AncfBeam::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
   const Marker& mk = markers_[marker];
-  const Vec24 e = element(q, mk.element);
-  Jw.setZero();
-  for (int k = 0; k < 3; ++k) {
-    double w[8];
-    directorWeights(k, mk.xi, w);
-    Vec3 d = Vec3::Zero();
-    for (int i = 0; i < 8; ++i) d += w[i] * e.segment<3>(3 * i);
-    const Mat3 S = 0.5 * euler::skew(d);
-    for (int i = 0; i < 8; ++i) Jw.middleCols<3>(3 * i) += w[i] * S;
-  }
+  double w[3][8];
+  for (int k = 0; k < 3; ++k) directorWeights(k, mk.xi, w[k]);
+  directorAngularJacobian(w, element(q, mk.element), Jw);
 }
 
-// Jw^T T = sum_k J_k^T (T x d_k) / 2 with d_k = J_k e: its e-derivative is
-// sum_k J_k^T skew(T) J_k / 2.
 void AncfBeam::addAngularHessian(int marker, const CRefVec&, const Vec3& T, RefMat H) const {
   const Marker& mk = markers_[marker];
-  const Mat3 S = 0.5 * euler::skew(T);
-  for (int k = 0; k < 3; ++k) {
-    double w[8];
-    directorWeights(k, mk.xi, w);
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < 8; ++i)
-        if (w[i] != 0.0 && w[j] != 0.0) H.block<3, 3>(3 * i, 3 * j) += (w[i] * w[j]) * S;
-  }
+  double w[3][8];
+  for (int k = 0; k < 3; ++k) directorWeights(k, mk.xi, w[k]);
+  addDirectorAngularHessian(w, T, H);
 }
 
 bool AncfBeam::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const {

@@ -70,14 +70,7 @@ void AncfCable::kinematics(Quantity what, int marker, const CRefVec& q, const CR
     hermite::firstDerivatives(mk.xi, L_, s);
   else
     throw std::logic_error("an ANCF cable has no cross-section axes");
-  // Linear in the coordinates: x = S e, J = S, d(J v)/dq = 0.
-  const Vec12 e = element(q, mk.element);
-  x.setZero();
-  for (int i = 0; i < 4; ++i) {
-    x += s[i] * e.segment<3>(3 * i);
-    J.middleCols<3>(3 * i) = s[i] * Mat3::Identity();
-  }
-  Jv.setZero();
+  linearKinematics(s, element(q, mk.element), x, J, Jv);
 }
 
 // The tangent a = r_x turns at omega = a x a_dot / |a|^2 (its component along a is not

@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "bodies/ancf/adini.h"
-#include "math/euler.h"
 
 namespace flexmbd {
 
@@ -71,7 +70,8 @@ int AncfPlate::addMarker(const MarkerSpec& m) {
   const double x = m.u * d_.nu, y = m.v * d_.nv;
   const int ie = std::min(static_cast<int>(std::floor(x)), d_.nu - 1);
   const int je = std::min(static_cast<int>(std::floor(y)), d_.nv - 1);
-  markers_.push_back({je * d_.nu + ie, 2 * (x - ie) - 1, 2 * (y - je) - 1, frame_.transpose() * m.R_W});
+  markers_.push_back(
+      {je * d_.nu + ie, 2 * (x - ie) - 1, 2 * (y - je) - 1, frame_.transpose() * m.R_W});
   return static_cast<int>(markers_.size()) - 1;
 }
 
@@ -105,40 +105,22 @@ void AncfPlate::kinematics(Quantity what, int marker, const CRefVec& q, const CR
   const Marker& mk = markers_[marker];
   double w[16];
   weights(what, mk, w);
-  const Vec48 e = elements_.gather(q, mk.element);
-  x.setZero();
-  for (int i = 0; i < 16; ++i) {
-    x += w[i] * e.segment<3>(3 * i);
-    J.middleCols<3>(3 * i) = w[i] * Mat3::Identity();
-  }
-  Jv.setZero();
+  linearKinematics(w, elements_.gather(q, mk.element), x, J, Jv);
 }
 
-// omega = (r_x x r_x_dot + r_y x r_y_dot + d x d_dot) / 2 for the near-orthonormal frame.
+// The frame [r_x, r_y, r_z] turns at omega = sum_k d_k x d_k_dot / 2.
 void AncfPlate::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
   const Marker& mk = markers_[marker];
-  const Vec48 e = elements_.gather(q, mk.element);
-  Jw.setZero();
-  for (int c = 0; c < 3; ++c) {
-    double w[16];
-    directorWeights(c, mk.xi, mk.eta, w);
-    Vec3 d = Vec3::Zero();
-    for (int i = 0; i < 16; ++i) d += w[i] * e.segment<3>(3 * i);
-    const Mat3 S = 0.5 * euler::skew(d);
-    for (int i = 0; i < 16; ++i) Jw.middleCols<3>(3 * i) += w[i] * S;
-  }
+  double w[3][16];
+  for (int c = 0; c < 3; ++c) directorWeights(c, mk.xi, mk.eta, w[c]);
+  directorAngularJacobian(w, elements_.gather(q, mk.element), Jw);
 }
 
 void AncfPlate::addAngularHessian(int marker, const CRefVec&, const Vec3& T, RefMat H) const {
   const Marker& mk = markers_[marker];
-  const Mat3 S = 0.5 * euler::skew(T);
-  for (int c = 0; c < 3; ++c) {
-    double w[16];
-    directorWeights(c, mk.xi, mk.eta, w);
-    for (int j = 0; j < 16; ++j)
-      for (int i = 0; i < 16; ++i)
-        if (w[i] != 0.0 && w[j] != 0.0) H.block<3, 3>(3 * i, 3 * j) += (w[i] * w[j]) * S;
-  }
+  double w[3][16];
+  for (int c = 0; c < 3; ++c) directorWeights(c, mk.xi, mk.eta, w[c]);
+  addDirectorAngularHessian(w, T, H);
 }
 
 }  // namespace flexmbd

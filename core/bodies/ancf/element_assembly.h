@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bodies/formulation.h"
+#include "math/euler.h"
 
 namespace flexmbd {
 
@@ -102,7 +103,8 @@ class ElementAssembly {
     VecE out = VecE::Zero();
     for (int i = 0; i < NV; ++i)
       for (int j = 0; j < NV; ++j)
-        if (m_(i, j) != 0.0) out.template segment<3>(3 * i) += m_(i, j) * x.template segment<3>(3 * j);
+        if (m_(i, j) != 0.0)
+          out.template segment<3>(3 * i) += m_(i, j) * x.template segment<3>(3 * j);
     return out;
   }
   void scatterAdd(const VecE& f, size_t e, RefVec out) const {
@@ -116,6 +118,43 @@ class ElementAssembly {
   GravE gravity_;
   double alpha_, beta_;
 };
+
+// Marker kinematics of the ANCF elements, all linear in the nodal vectors n_i of one element
+// (e holds them): a quantity x = sum_i w_i n_i has J = [w_i I] and d(J v)/dq = 0.
+template <int NV, class VecE>
+void linearKinematics(const double (&w)[NV], const VecE& e, Vec3& x, RefMat J, RefMat Jv) {
+  x.setZero();
+  for (int i = 0; i < NV; ++i) {
+    x += w[i] * e.template segment<3>(3 * i);
+    J.middleCols<3>(3 * i) = w[i] * Mat3::Identity();
+  }
+  Jv.setZero();
+}
+
+// Angular velocity of a (near-orthonormal) director frame d_k = sum_i w[k][i] n_i:
+// omega = sum_k d_k x d_k_dot / 2, so Jw = sum_k skew(d_k) [w_ki I] / 2.
+template <int NV, class VecE>
+void directorAngularJacobian(const double (&w)[3][NV], const VecE& e, RefMat Jw) {
+  Jw.setZero();
+  for (int k = 0; k < 3; ++k) {
+    Vec3 d = Vec3::Zero();
+    for (int i = 0; i < NV; ++i) d += w[k][i] * e.template segment<3>(3 * i);
+    const Mat3 S = 0.5 * euler::skew(d);
+    for (int i = 0; i < NV; ++i) Jw.middleCols<3>(3 * i) += w[k][i] * S;
+  }
+}
+
+// Jw^T T = sum_k J_k^T (T x d_k) / 2 with d_k = J_k e: adds its e-derivative,
+// sum_k J_k^T skew(T) J_k / 2, to H.
+template <int NV>
+void addDirectorAngularHessian(const double (&w)[3][NV], const Vec3& T, RefMat H) {
+  const Mat3 S = 0.5 * euler::skew(T);
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < NV; ++j)
+      for (int i = 0; i < NV; ++i)
+        if (w[k][i] != 0.0 && w[k][j] != 0.0)
+          H.block<3, 3>(3 * i, 3 * j) += (w[k][i] * w[k][j]) * S;
+}
 
 // A body made of such elements: the Body overrides that are element loops, in one place.
 template <class Element, int NV>
