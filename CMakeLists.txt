@@ -39,6 +39,8 @@ target_include_directories(flexmbd_server PUBLIC ${PROJECT_SOURCE_DIR}/server)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(flexmbd_server PUBLIC flexmbd_core PkgConfig::HTTPLIB
                       PRIVATE nlohmann_json::nlohmann_json)
+# websocketpp 0.8.2 with Debian's standalone Asio (libasio-dev), C++17.
+target_compile_definitions(flexmbd_server PUBLIC ASIO_STANDALONE)
 target_compile_options(flexmbd_server PRIVATE -Wall -Wextra)
 add_executable(flexmbd ${PROJECT_SOURCE_DIR}/server/main.cpp)
 target_link_libraries(flexmbd PRIVATE flexmbd_server)

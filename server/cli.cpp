@@ -16,8 +16,10 @@
 #include "io/csv.h"
 #include "io/model_files.h"
 #include "io/model_io.h"
+#include "model_store.h"
 #include "rest.h"
 #include "simulation.h"
+#include "stream.h"
 
 namespace flexmbd::cli {
 
@@ -203,35 +205,87 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--bind") o.bind = v;
       else if (a == "--models") o.models = v;
       else if (a == "--web") o.web = v;
+      else if (a == "--workers") o.runs.workers = std::stoi(v);
+      else if (a == "--max-queued") o.runs.max_queued = std::stoul(v);
+      else if (a == "--max-clients") o.max_stream_clients = std::stoul(v);
       else throw UsageError("unknown option " + a);
     } catch (const std::logic_error&) {
       throw UsageError("bad value '" + v + "' for " + a);
     }
   }
-  std::unique_ptr<server::RestServer> rest;
+  std::unique_ptr<server::ModelStore> store;
   try {
-    rest = std::make_unique<server::RestServer>(o);
+    store = std::make_unique<server::ModelStore>(o.models);
   } catch (const std::exception& e) {
     std::cerr << "flexmbd serve: " << e.what() << "\n";
     return 2;
   }
-  const int port = rest->bind();
+  server::RunManager runs(o.runs);
+  server::StreamOptions so;
+  so.bind = o.bind;
+  so.port = o.ws_port;
+  so.max_clients = o.max_stream_clients;
+  // ?model=NAME: a run of the stored model, for viewing.
+  server::StreamServer stream(so, runs, [&](const std::string& name, int& status, std::string& error) {
+    std::string why;
+    if (!server::validModelName(name, why)) {
+      status = 400;
+      error = "invalid model name '" + name + "': " + why;
+      return std::shared_ptr<server::Run>();
+    }
+    const auto text = store->read(name);
+    if (!text) {
+      status = 404;
+      error = "no model '" + name + "'";
+      return std::shared_ptr<server::Run>();
+    }
+    std::vector<spec::Issue> issues;
+    auto run = runs.prepare(*text, o.models, name, issues, true);
+    if (!run) {
+      status = 400;
+      error = name + " is invalid: " + (issues.empty() ? "" : issues[0].path + ": " + issues[0].message);
+      return run;
+    }
+    try {
+      runs.enqueue({run});
+    } catch (const server::RunRefused& e) {
+      status = e.httpStatus();
+      error = e.what();
+      return std::shared_ptr<server::Run>();
+    }
+    return run;
+  });
+  const int ws_port = stream.bind();
+  if (ws_port < 0) {
+    std::cerr << "flexmbd serve: cannot listen on " << o.bind << ":" << o.ws_port
+              << " (WebSocket)\n";
+    return 3;
+  }
+  o.ws_port = ws_port;  // the page asks /api/config for it
+  server::RestServer rest(o, runs);
+  const int port = rest.bind();
   if (port < 0) {
     std::cerr << "flexmbd serve: cannot listen on " << o.bind << ":" << o.port << "\n";
     return 3;
   }
   std::cout << "flexmbd serve: http://" << o.bind << ":" << port << "/ (models: " << o.models
-            << ")" << std::endl;
-  // SIGINT/SIGTERM stop the server from a watcher thread (not from the signal handler).
+            << ", stream: ws://" << o.bind << ":" << ws_port << "/stream, " << runs.workers()
+            << " workers)" << std::endl;
+  // SIGINT/SIGTERM stop the server from a watcher thread (not from the signal handler):
+  // runs are cancelled, streams closed, then the HTTP server stops.
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  std::thread ws_thread([&] { stream.serve(); });
   std::thread watcher([&] {
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    rest->stop();
+    runs.shutdown();
+    stream.stop();
+    rest.stop();
   });
-  rest->serve();
+  rest.serve();
   g_stop = true;
   watcher.join();
+  ws_thread.join();
   return 0;
 }
 

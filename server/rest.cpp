@@ -1,11 +1,17 @@
 // Core headers (Eigen) come before httplib: glibc's <resolv.h> defines _res (DEVELOPERS.md).
+#include "io/csv.h"
 #include "io/model_files.h"
 #include "io/model_io.h"
+#include "io/model_schema.h"
 #include "simulation.h"
 
 #include "rest.h"
 
 #include <httplib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -13,7 +19,7 @@
 
 namespace flexmbd::server {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 namespace {
 
@@ -55,14 +61,85 @@ json summary(const std::string& name, const std::string& text) {
   return item;
 }
 
+json issuesJson(const std::vector<spec::Issue>& issues) {
+  json errors = json::array();
+  for (const auto& i : issues) errors.push_back({{"path", i.path}, {"message", i.message}});
+  return errors;
+}
+
+// A number for JSON: non-finite values are null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json statusJson(const RunStatus& s) {
+  json j{{"id", s.id},
+         {"model", s.model},
+         {"status", s.status},
+         {"t", s.t},
+         {"t_end", s.t_end},
+         {"progress", s.t_end > 0 ? std::min(1.0, s.t / s.t_end) : 0.0},
+         {"steps", s.steps},
+         {"cpu_s", s.cpu_s},
+         {"error", s.error.empty() ? json(nullptr) : json(s.error)},
+         {"warnings", s.warnings},
+         {"rows", s.rows},
+         {"frames", s.frames},
+         {"frames_truncated", s.frames_truncated},
+         {"newton_iterations", s.newton_iterations},
+         {"factorizations", s.factorizations},
+         {"rejected", s.rejected},
+         {"stream", "/stream?run=" + s.id}};
+  return j;
+}
+
+// A request's body as a JSON object; false (and a 400) otherwise.
+bool bodyObject(const httplib::Request& req, httplib::Response& res, json& body) {
+  try {
+    body = json::parse(req.body);
+  } catch (const std::exception& e) {
+    error(res, 400, std::string("the request body is not valid JSON: ") + e.what());
+    return false;
+  }
+  if (!body.is_object()) {
+    error(res, 400, "the request body must be a JSON object");
+    return false;
+  }
+  return true;
+}
+
+bool wantsCsv(const httplib::Request& req) {
+  if (req.has_param("format")) return req.get_param_value("format") == "csv";
+  return req.get_header_value("Accept").find("text/csv") != std::string::npos;
+}
+
 }  // namespace
 
 struct RestServer::Impl {
   ServerOptions options;
   ModelStore store;
+  RunManager& runs;
   httplib::Server http;
-  explicit Impl(const ServerOptions& o) : options(o), store(o.models) {}
+  Impl(const ServerOptions& o, RunManager& r) : options(o), store(o.models), runs(r) {}
   void routes();
+  void runRoutes();
+  void batchRoutes();
+  // The model text of a run request ({"model": name or object, "set": {...}}) with the
+  // overrides applied; false with the reply set when the request cannot run.
+  bool modelText(const json& body, std::string& text, std::string& name, httplib::Response& res);
+  // Prepares (compiles) one run; issues when the model is invalid.
+  std::shared_ptr<Run> prepare(const std::string& text, const std::string& name,
+                               std::vector<spec::Issue>& issues) {
+    return runs.prepare(text, options.models, name, issues);
+  }
+  bool enqueue(const std::vector<std::shared_ptr<Run>>& list, httplib::Response& res) {
+    try {
+      runs.enqueue(list);
+      return true;
+    } catch (const RunRefused& e) {
+      if (e.httpStatus() == 429) res.set_header("Retry-After", "1");
+      error(res, e.httpStatus(), e.what());
+      return false;
+    }
+  }
   // The {name} of the request; false (and a 400) when it is not a valid model name.
   bool modelName(const httplib::Request& req, httplib::Response& res, std::string& name) {
     name = req.matches[1];
@@ -75,6 +152,11 @@ struct RestServer::Impl {
 
 void RestServer::Impl::routes() {
   http.set_payload_max_length(options.max_body);
+  runRoutes();
+  batchRoutes();
+  http.Get("/api/schema", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(io::modelSchema(), "application/json");
+  });
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "internal error";
     try {
@@ -133,7 +215,235 @@ void RestServer::Impl::routes() {
   http.set_mount_point("/", options.web);
 }
 
-RestServer::RestServer(const ServerOptions& options) : impl_(std::make_unique<Impl>(options)) {
+bool RestServer::Impl::modelText(const json& body, std::string& text, std::string& name,
+                                 httplib::Response& res) {
+  if (!body.contains("model")) {
+    error(res, 400, "model: is required (a stored model's name or a model object)");
+    return false;
+  }
+  const json& m = body["model"];
+  if (m.is_string()) {
+    name = m.get<std::string>();
+    std::string why;
+    if (!validModelName(name, why)) {
+      error(res, 400, "model: invalid model name '" + name + "': " + why);
+      return false;
+    }
+    const auto stored = store.read(name);
+    if (!stored) {
+      error(res, 404, "model: no model '" + name + "'");
+      return false;
+    }
+    text = *stored;
+  } else if (m.is_object()) {
+    text = m.dump();
+    name = m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : "inline";
+  } else {
+    error(res, 400, "model: must be a stored model's name or a model object");
+    return false;
+  }
+  if (body.contains("set")) {
+    const json& set = body["set"];
+    if (!set.is_object()) {
+      error(res, 400, "set: must be an object {\"path\": value}");
+      return false;
+    }
+    std::vector<std::pair<std::string, std::string>> sets;
+    for (auto it = set.begin(); it != set.end(); ++it) sets.emplace_back(it.key(), it.value().dump());
+    const std::vector<spec::Issue> issues = io::applyOverrides(text, sets);
+    if (!issues.empty()) {
+      reply(res, 400, json{{"errors", issuesJson(issues)}});
+      return false;
+    }
+  }
+  return true;
+}
+
+void RestServer::Impl::runRoutes() {
+  http.Get("/api/runs", [this](const httplib::Request&, httplib::Response& res) {
+    json list = json::array();
+    for (const auto& r : runs.list()) {
+      const RunStatus s = r->status();
+      list.push_back({{"id", s.id}, {"model", s.model}, {"status", s.status}, {"t", s.t},
+                      {"t_end", s.t_end}, {"cpu_s", s.cpu_s}});
+    }
+    reply(res, 200, list);
+  });
+  http.Post("/api/runs", [this](const httplib::Request& req, httplib::Response& res) {
+    json body;
+    if (!bodyObject(req, res, body)) return;
+    for (auto it = body.begin(); it != body.end(); ++it)
+      if (it.key() != "model" && it.key() != "set")
+        return error(res, 400, it.key() + ": unknown key (a run takes model and set)");
+    std::string text, name;
+    if (!modelText(body, text, name, res)) return;
+    std::vector<spec::Issue> issues;
+    const auto run = prepare(text, name, issues);
+    if (!run) return reply(res, 400, json{{"errors", issuesJson(issues)}});
+    if (!enqueue({run}, res)) return;
+    reply(res, 202, statusJson(run->status()));
+  });
+  http.Get(R"(/api/runs/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto run = runs.find(req.matches[1]);
+    if (!run) return error(res, 404, "no run '" + std::string(req.matches[1]) + "'");
+    reply(res, 200, statusJson(run->status()));
+  });
+  http.Delete(R"(/api/runs/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto run = runs.find(req.matches[1]);
+    if (!run) return error(res, 404, "no run '" + std::string(req.matches[1]) + "'");
+    if (!run->cancel())
+      return error(res, 409, "run " + run->id() + " has already ended (" + run->status().status + ")");
+    reply(res, 200, statusJson(run->status()));
+  });
+  http.Get(R"(/api/runs/([^/]+)/result)", [this](const httplib::Request& req,
+                                                 httplib::Response& res) {
+    const auto run = runs.find(req.matches[1]);
+    if (!run) return error(res, 404, "no run '" + std::string(req.matches[1]) + "'");
+    std::vector<std::string> columns;
+    std::vector<double> rows;
+    run->results(columns, rows);
+    const std::size_t w = columns.size() + 1;
+    const RunStatus st = run->status();
+    res.set_header("X-Run-Status", st.status);
+    if (wantsCsv(req)) {
+      std::ostringstream out;
+      io::CsvWriter csv(out);
+      csv.header(columns);
+      for (std::size_t i = 0; i + w <= rows.size(); i += w) csv.row(rows[i], &rows[i + 1], w - 1);
+      res.set_content(out.str(), "text/csv");
+      return;
+    }
+    json data = json::object();
+    std::vector<std::string> names{"t"};
+    names.insert(names.end(), columns.begin(), columns.end());
+    for (std::size_t c = 0; c < w; ++c) {
+      json col = json::array();
+      for (std::size_t i = c; i < rows.size(); i += w) col.push_back(number(rows[i]));
+      data[names[c]] = std::move(col);
+    }
+    reply(res, 200, json{{"id", st.id}, {"status", st.status}, {"error", st.error.empty() ? json(nullptr) : json(st.error)},
+                         {"columns", names}, {"data", std::move(data)}});
+  });
+}
+
+void RestServer::Impl::batchRoutes() {
+  http.Post("/api/batch", [this](const httplib::Request& req, httplib::Response& res) {
+    json body;
+    if (!bodyObject(req, res, body)) return;
+    for (auto it = body.begin(); it != body.end(); ++it)
+      if (it.key() != "model" && it.key() != "set" && it.key() != "sweep" &&
+          it.key() != "sensors")
+        return error(res, 400, it.key() + ": unknown key (a batch takes model, set, sweep, sensors)");
+    if (!body.contains("sweep") || !body["sweep"].is_object() || body["sweep"].empty())
+      return error(res, 400, "sweep: is required, an object {\"path\": [values, ...]}");
+    Batch batch;
+    std::vector<std::vector<json>> axes;
+    std::size_t count = 1;
+    for (auto it = body["sweep"].begin(); it != body["sweep"].end(); ++it) {
+      if (!it.value().is_array() || it.value().empty())
+        return error(res, 400, "sweep." + it.key() + ": must be a non-empty array of values");
+      batch.paths.push_back(it.key());
+      axes.emplace_back(it.value().begin(), it.value().end());
+      count *= axes.back().size();
+      if (count > runs.limits().max_queued)
+        return error(res, 400, "sweep: more than " + std::to_string(runs.limits().max_queued) +
+                                   " runs (the server's queue limit)");
+    }
+    std::string text, name;
+    if (!modelText(body, text, name, res)) return;
+    batch.model = name;
+    if (body.contains("sensors")) {
+      const json& cols = body["sensors"];
+      if (!cols.is_array() || !std::all_of(cols.begin(), cols.end(), [](const json& c) { return c.is_string(); }))
+        return error(res, 400, "sensors: must be an array of sensor or column names");
+      for (const auto& c : cols) batch.columns.push_back(c.get<std::string>());
+    }
+    // The cartesian product, the last path varying fastest; all valid or nothing queued.
+    std::vector<std::shared_ptr<Run>> list;
+    json errors = json::array();
+    for (std::size_t k = 0; k < count; ++k) {
+      std::vector<std::pair<std::string, std::string>> sets;
+      std::vector<std::string> values;
+      std::size_t rest = k;
+      for (std::size_t a = axes.size(); a-- > 0;) {
+        const json& v = axes[a][rest % axes[a].size()];
+        rest /= axes[a].size();
+        sets.emplace(sets.begin(), batch.paths[a], v.dump());
+        values.insert(values.begin(), v.dump());
+      }
+      std::string run_text = text;
+      std::vector<spec::Issue> issues = io::applyOverrides(run_text, sets);
+      std::shared_ptr<Run> run;
+      if (issues.empty()) run = prepare(run_text, name, issues);
+      for (const auto& i : issues)
+        errors.push_back({{"run", k}, {"path", i.path}, {"message", i.message}});
+      if (run) list.push_back(run);
+      batch.values.push_back(std::move(values));
+    }
+    if (!errors.empty()) return reply(res, 400, json{{"errors", errors}});
+    if (!enqueue(list, res)) return;
+    batch.runs = list;
+    const auto b = runs.addBatch(std::move(batch));
+    json ids = json::array();
+    for (const auto& r : list) ids.push_back(r->id());
+    reply(res, 202, json{{"id", b->id}, {"runs", ids}});
+  });
+  http.Get(R"(/api/batch/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto b = runs.findBatch(req.matches[1]);
+    if (!b) return error(res, 404, "no batch '" + std::string(req.matches[1]) + "'");
+    json rows = json::array();
+    std::size_t finished = 0;
+    std::ostringstream csv;
+    for (std::size_t k = 0; k < b->runs.size(); ++k) {
+      const auto& run = b->runs[k];
+      const RunStatus st = run->status();
+      const std::vector<std::string>& columns = run->columns();
+      const std::vector<double> last = run->lastRow();
+      json values = json::object(), final_values = json::object();
+      for (std::size_t a = 0; a < b->paths.size(); ++a)
+        values[b->paths[a]] = json::parse(b->values[k][a]);
+      // The chosen columns (a sensor name chooses all of its columns), all by default.
+      std::vector<std::size_t> chosen;
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        if (b->columns.empty() ||
+            std::any_of(b->columns.begin(), b->columns.end(), [&](const std::string& n) {
+              return columns[c] == n || columns[c].rfind(n + ".", 0) == 0;
+            }))
+          chosen.push_back(c);
+      for (std::size_t c : chosen)
+        final_values[columns[c]] = c + 1 < last.size() ? number(last[c + 1]) : json(nullptr);
+      if (st.status == "done" || st.status == "failed" || st.status == "cancelled") ++finished;
+      if (wantsCsv(req)) {
+        if (k == 0) {
+          csv << "run";
+          for (const auto& p : b->paths) csv << "," << p;
+          csv << ",status,cpu_s,t,steps";
+          for (std::size_t c : chosen) csv << "," << columns[c];
+          csv << "\n";
+        }
+        csv << st.id;
+        for (const auto& v : b->values[k]) csv << "," << v;
+        csv << "," << st.status << "," << io::formatNumber(st.cpu_s) << ","
+            << io::formatNumber(st.t) << "," << st.steps;
+        for (std::size_t c : chosen)
+          csv << "," << (c + 1 < last.size() ? io::formatNumber(last[c + 1]) : "");
+        csv << "\n";
+      }
+      rows.push_back({{"run", st.id}, {"values", values}, {"status", st.status},
+                      {"cpu_s", st.cpu_s}, {"t", st.t}, {"steps", st.steps},
+                      {"error", st.error.empty() ? json(nullptr) : json(st.error)},
+                      {"final", final_values}});
+    }
+    if (wantsCsv(req)) return res.set_content(csv.str(), "text/csv");
+    const std::string status = finished == b->runs.size() ? "done" : "running";
+    reply(res, 200, json{{"id", b->id}, {"model", b->model}, {"paths", b->paths},
+                         {"status", status}, {"finished", finished},
+                         {"count", b->runs.size()}, {"rows", rows}});
+  });
+}
+
+RestServer::RestServer(const ServerOptions& options, RunManager& runs)
+    : impl_(std::make_unique<Impl>(options, runs)) {
   impl_->routes();
 }
 

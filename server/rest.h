@@ -1,12 +1,15 @@
-// The REST half of `flexmbd serve` (interfaces.md section 3) over cpp-httplib: the models
-// folder (list, read, validated atomic write, delete), the page's configuration and the
-// static files of web/. Runs, batches and streaming are still to come (issue 5).
+// The REST half of `flexmbd serve` (interfaces.md section 3, docs/server.md) over cpp-httplib:
+// the models folder (list, read, validated atomic write, delete), runs and batches (through a
+// RunManager the caller owns), the model schema, the page's configuration and the static
+// files of web/.
 // Bad requests get a 4xx with a JSON message; a handler's exception becomes a 500 with its
 // message: the server never crashes on a request.
 #pragma once
 
 #include <memory>
 #include <string>
+
+#include "runs.h"
 
 namespace flexmbd::server {
 
@@ -17,12 +20,14 @@ struct ServerOptions {
   std::string models = "models";
   std::string web = "web";
   size_t max_body = 8 << 20;   // bytes
+  RunLimits runs;
+  std::size_t max_stream_clients = 64;
 };
 
 class RestServer {
  public:
   // Throws std::runtime_error when the models folder does not exist.
-  explicit RestServer(const ServerOptions& options);
+  RestServer(const ServerOptions& options, RunManager& runs);
   ~RestServer();
   // Binds; returns the port (the chosen one when options.port is 0), or -1 on failure.
   int bind();

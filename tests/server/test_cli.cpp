@@ -189,7 +189,7 @@ TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
   // A real `flexmbd serve` on an ephemeral port: the URL on standard output, the models API
   // answering, and a clean exit 0 on SIGTERM.
   const std::string out = tempPath("serve_out.txt"), pidfile = tempPath("serve.pid");
-  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --models " + kModels + " >" + out +
+  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 --models " + kModels + " >" + out +
                " 2>&1 & echo $! >" + pidfile)
                   .c_str());
   std::string text;

@@ -1,7 +1,8 @@
 // The REST models API of `flexmbd serve` against a real server on loopback (an ephemeral
 // port): list, read, validated atomic write (400 with every error and its path, the stored
 // file untouched), delete, name validation, unknown endpoints, body size limit, static files.
-#include "rest.h"
+// Runs and batches: tests/server/test_rest_runs.cpp.
+#include "live_server.h"
 
 #include <gtest/gtest.h>
 
@@ -24,36 +25,7 @@ const char* kPendulum = R"J({"name": "p", "description": "a pendulum",
   "joints": [{"name": "pin", "type": "spherical", "a": {"body": "ball", "point": [-1, 0, 0]},
               "b": {"body": "ground"}}]})J";
 
-struct LiveServer {
-  std::string dir;
-  std::unique_ptr<RestServer> rest;
-  std::thread thread;
-  int port = -1;
-  explicit LiveServer(size_t max_body = 8 << 20) {
-    dir = ::testing::TempDir() + "/rest_" + std::to_string(getpid());
-    std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "/models' '" + dir + "/web'").c_str());
-    std::ofstream(dir + "/web/index.html") << "<html>flexmbd</html>";
-    ServerOptions o;
-    o.port = 0;
-    o.models = dir + "/models";
-    o.web = dir + "/web";
-    o.ws_port = 9999;
-    o.max_body = max_body;
-    rest = std::make_unique<RestServer>(o);
-    port = rest->bind();
-    thread = std::thread([this] { rest->serve(); });
-  }
-  ~LiveServer() {
-    rest->stop();
-    thread.join();
-  }
-  std::string file(const std::string& name) const {
-    std::ifstream in(dir + "/models/" + name);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-};
+using testing::LiveServer;
 
 TEST(Rest, ModelsCanBeWrittenListedReadAndDeleted) {
   LiveServer s;
@@ -78,7 +50,7 @@ TEST(Rest, ModelsCanBeWrittenListedReadAndDeleted) {
   EXPECT_EQ(c.Delete("/api/models/pendulum")->status, 204);
   EXPECT_EQ(c.Delete("/api/models/pendulum")->status, 404);
   EXPECT_EQ(c.Get("/api/models/pendulum")->status, 404);
-  EXPECT_EQ(json::parse(c.Get("/api/config")->body)["ws_port"], 9999);
+  EXPECT_EQ(json::parse(c.Get("/api/config")->body)["ws_port"], s.ws_port);
 }
 
 TEST(Rest, AnInvalidModelIsRefusedWithEveryErrorAndTheFileIsKept) {
@@ -105,7 +77,9 @@ TEST(Rest, AnInvalidModelIsRefusedWithEveryErrorAndTheFileIsKept) {
 }
 
 TEST(Rest, BadNamesUnknownEndpointsAndHugeBodiesGetAClearError) {
-  LiveServer s(1000);
+  ServerOptions o;
+  o.max_body = 1000;
+  LiveServer s(o);
   httplib::Client c("127.0.0.1", s.port);
   for (const std::string& name : std::vector<std::string>{"a.b", "x%20y", std::string(65, 'a')}) {
     auto r = c.Put("/api/models/" + name, kPendulum, "application/json");

@@ -1,0 +1,297 @@
+#include "runs.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/model_files.h"
+#include "io/model_io.h"
+#include "scene.h"
+#include "simulation.h"
+
+namespace flexmbd::server {
+
+namespace {
+
+double threadCpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+bool isFinal(const std::string& s) { return s == "done" || s == "failed" || s == "cancelled"; }
+
+}  // namespace
+
+RunStatus Run::status() const {
+  std::lock_guard<std::mutex> lock(m_);
+  RunStatus s = st_;
+  s.rows = columns_.empty() ? 0 : rows_.size() / (columns_.size() + 1);
+  s.frames = frames_.size();
+  return s;
+}
+
+bool Run::finished() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return isFinal(st_.status);
+}
+
+void Run::results(std::vector<std::string>& columns, std::vector<double>& rows) const {
+  std::lock_guard<std::mutex> lock(m_);
+  columns = columns_;
+  rows = rows_;
+}
+
+std::vector<double> Run::lastRow() const {
+  std::lock_guard<std::mutex> lock(m_);
+  const std::size_t w = columns_.size() + 1;
+  if (rows_.size() < w) return {};
+  return {rows_.end() - static_cast<long>(w), rows_.end()};
+}
+
+std::size_t Run::frameCount() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return frames_.size();
+}
+
+bool Run::frame(std::size_t i, Frame& out) const {
+  std::lock_guard<std::mutex> lock(m_);
+  if (i >= frames_.size()) return false;
+  out = frames_[i];
+  return true;
+}
+
+bool Run::latestFrame(Frame& out) const {
+  std::lock_guard<std::mutex> lock(m_);
+  if (!latest_.bytes) return false;
+  out = latest_;
+  return true;
+}
+
+bool Run::cancel() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (isFinal(st_.status)) return false;
+    cancel_ = true;
+    if (st_.status == "queued") {
+      st_.status = "cancelled";
+      st_.error = "cancelled before it started";
+      sim_.reset();
+    }
+  }
+  ++version_;
+  return true;
+}
+
+void Run::execute() {
+  std::unique_ptr<Simulation> sim;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (st_.status != "queued") return;  // cancelled while queued
+    st_.status = "running";
+    sim = std::move(sim_);
+  }
+  ++version_;
+  const double cpu0 = threadCpu();
+  const double h = sim->model().solver.step;
+  std::string bytes;
+  std::uint32_t index = 0;
+  auto onRow = [&](double t, const std::vector<double>& values) {
+    encodeFrame(index, t, sim->state().q, bytes);
+    Frame f{t, index++, std::make_shared<const std::string>(bytes)};
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      rows_.push_back(t);
+      rows_.insert(rows_.end(), values.begin(), values.end());
+      st_.t = t;
+      st_.steps = h > 0 ? std::lround(t / h) : 0;
+      st_.cpu_s = threadCpu() - cpu0;
+      latest_ = f;
+      if (frame_bytes_ + f.bytes->size() <= max_frame_bytes_) {
+        frame_bytes_ += f.bytes->size();
+        frames_.push_back(std::move(f));
+      } else {
+        st_.frames_truncated = true;
+      }
+    }
+    ++version_;
+  };
+  auto progress = [&](double t, long steps) {
+    std::lock_guard<std::mutex> lock(m_);
+    st_.t = t;
+    st_.steps = steps;
+    st_.cpu_s = threadCpu() - cpu0;
+  };
+  RunResult r;
+  try {
+    r = sim->run(onRow, progress, &cancel_);
+  } catch (const std::exception& e) {  // a bug, not a model problem: the run fails with it
+    r.status = "failed";
+    r.error = std::string("internal error: ") + e.what();
+  }
+  sim.reset();
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    st_.status = r.status == "ok" ? "done" : r.status;
+    st_.error = r.error;
+    if (r.status == "cancelled" && st_.error.empty())
+      st_.error = "cancelled at t = " + std::to_string(r.t) + " s";
+    st_.t = r.t;
+    st_.steps = r.stats.steps;
+    st_.cpu_s = r.cpu_s;
+    st_.warnings = r.warnings;
+    st_.newton_iterations = r.stats.newton_iterations;
+    st_.factorizations = r.stats.factorizations;
+    st_.rejected = r.stats.rejected;
+  }
+  ++version_;
+}
+
+RunManager::RunManager(const RunLimits& limits) : limits_(limits) {
+  int n = limits_.workers;
+  if (n <= 0) n = std::max(1u, std::thread::hardware_concurrency());
+  for (int i = 0; i < n; ++i) threads_.emplace_back([this] { work(); });
+}
+
+RunManager::~RunManager() { shutdown(); }
+
+std::shared_ptr<Run> RunManager::prepare(const std::string& text, const std::string& base_dir,
+                                         const std::string& model_name,
+                                         std::vector<spec::Issue>& issues, bool live) {
+  spec::Model model;
+  issues = io::parseModel(text, model);
+  if (issues.empty()) issues = io::loadReferencedFiles(model, base_dir);
+  if (!issues.empty()) return nullptr;
+  const spec::Solver& so = model.solver;
+  std::unique_ptr<Simulation> sim = Simulation::create(model, issues);
+  if (!sim) return nullptr;
+  if (so.analysis != "static") {
+    const double rows = std::floor(so.t_end / std::max(so.output_step.value_or(so.step), so.step)) + 2;
+    const double width = static_cast<double>(sim->columns().size() + 1);
+    if (rows * width > static_cast<double>(limits_.max_result_values)) {
+      issues.push_back({"solver.output_step",
+                        "the run would record " + std::to_string(std::lround(rows)) + " rows of " +
+                            std::to_string(std::lround(width)) + " values, above the server's limit of " +
+                            std::to_string(limits_.max_result_values) +
+                            " values per run: raise output_step or shorten t_end"});
+      return nullptr;
+    }
+  }
+  auto run = std::shared_ptr<Run>(new Run());
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    run->id_ = "r" + std::to_string(next_id_++);
+  }
+  run->model_ = model_name.empty() ? model.name : model_name;
+  run->live_ = live;
+  run->output_step_ = so.output_step.value_or(so.step);
+  run->max_frame_bytes_ = limits_.max_frame_bytes;
+  run->columns_ = sim->columns();
+  run->scene_ = sceneMessage(*sim, run->id_, run->model_);
+  run->st_.id = run->id_;
+  run->st_.model = run->model_;
+  run->st_.status = "queued";
+  run->st_.t_end = so.analysis == "static" ? 1.0 : so.t_end;
+  run->sim_ = std::move(sim);
+  return run;
+}
+
+void RunManager::enqueue(const std::vector<std::shared_ptr<Run>>& runs) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (stopping_) throw RunRefused(503, "the server is shutting down");
+    if (queue_.size() + runs.size() > limits_.max_queued)
+      throw RunRefused(429, std::to_string(queue_.size()) + " runs are queued and " +
+                                std::to_string(runs.size()) + " more do not fit (limit " +
+                                std::to_string(limits_.max_queued) +
+                                "): retry when some have finished");
+    for (const auto& r : runs) {
+      queue_.push_back(r);
+      runs_[r->id()] = r;
+      order_.push_back(r->id());
+    }
+    forgetOld();
+  }
+  cv_.notify_all();
+}
+
+std::shared_ptr<Batch> RunManager::addBatch(Batch batch) {
+  std::lock_guard<std::mutex> lock(m_);
+  batch.id = "b" + std::to_string(next_batch_++);
+  auto b = std::make_shared<Batch>(std::move(batch));
+  batches_[b->id] = b;
+  batch_order_.push_back(b->id);
+  while (batch_order_.size() > limits_.max_batches_kept) {
+    batches_.erase(batch_order_.front());
+    batch_order_.pop_front();
+  }
+  return b;
+}
+
+void RunManager::forgetOld() {
+  // Finished runs beyond the limit, oldest first; unfinished ones are always kept.
+  std::size_t finished = 0;
+  for (const auto& id : order_)
+    if (runs_[id]->finished()) ++finished;
+  for (auto it = order_.begin(); it != order_.end() && finished > limits_.max_kept;) {
+    if (runs_[*it]->finished()) {
+      runs_.erase(*it);
+      it = order_.erase(it);
+      --finished;
+    } else {
+      ++it;
+    }
+  }
+}
+
+std::shared_ptr<Run> RunManager::find(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(m_);
+  const auto it = runs_.find(id);
+  return it == runs_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<Batch> RunManager::findBatch(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(m_);
+  const auto it = batches_.find(id);
+  return it == batches_.end() ? nullptr : it->second;
+}
+
+std::vector<std::shared_ptr<Run>> RunManager::list() const {
+  std::lock_guard<std::mutex> lock(m_);
+  std::vector<std::shared_ptr<Run>> out;
+  for (const auto& id : order_) out.push_back(runs_.at(id));
+  return out;
+}
+
+void RunManager::work() {
+  for (;;) {
+    std::shared_ptr<Run> run;
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      run = queue_.front();
+      queue_.pop_front();
+    }
+    run->execute();
+  }
+}
+
+void RunManager::shutdown() {
+  std::vector<std::shared_ptr<Run>> all;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+    for (const auto& kv : runs_) all.push_back(kv.second);
+    queue_.clear();
+  }
+  for (const auto& r : all) r->cancel();
+  cv_.notify_all();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+  threads_.clear();
+}
+
+}  // namespace flexmbd::server

@@ -1,0 +1,165 @@
+// Runs of `flexmbd serve` (interfaces.md section 3, docs/server.md): models compiled on the
+// request's thread (so that an invalid model is a 400 with every problem), queued, and
+// integrated on a bounded pool of worker threads. Each run records its sensor rows (results
+// as CSV or JSON, kept when it fails) and its frames (docs/streaming.md) for stream clients,
+// live and replay. Batches are sets of runs from one model and a sweep.
+// No JSON and no HTTP here: rest.cpp and stream.cpp are the edges.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "model/spec.h"
+
+namespace flexmbd {
+class Simulation;
+}
+
+namespace flexmbd::server {
+
+struct RunLimits {
+  int workers = 0;                         // threads integrating runs; 0 = one per core
+  std::size_t max_queued = 256;            // runs waiting for a worker (batches included)
+  std::size_t max_kept = 512;              // finished runs kept (oldest forgotten first)
+  std::size_t max_batches_kept = 64;
+  std::size_t max_result_values = 8 << 20; // sensor values (t included) per run: refused above
+  std::size_t max_frame_bytes = 64 << 20;  // recorded frames per run: later frames live only
+};
+
+// A refused submission: the queue is full (429, retry later) or the server is stopping (503).
+class RunRefused : public std::runtime_error {
+ public:
+  RunRefused(int status, const std::string& why) : std::runtime_error(why), status_(status) {}
+  int httpStatus() const { return status_; }
+
+ private:
+  int status_;
+};
+
+struct RunStatus {
+  std::string id, model, status, error;  // status: queued, running, done, failed, cancelled
+  double t = 0.0, t_end = 0.0;           // s: reached, to reach
+  long steps = 0;
+  double cpu_s = 0.0;
+  std::vector<std::string> warnings;
+  std::size_t rows = 0, frames = 0;
+  bool frames_truncated = false;  // the recording limit was reached: later frames were live only
+  long newton_iterations = 0, factorizations = 0, rejected = 0;
+};
+
+// One frame as recorded: its time and encoded bytes (shared with every client sending it).
+struct Frame {
+  double t = 0.0;
+  std::uint32_t index = 0;
+  std::shared_ptr<const std::string> bytes;
+};
+
+class Run {
+ public:
+  const std::string& id() const { return id_; }
+  const std::string& model() const { return model_; }
+  // The scene message (JSON text), fixed before the run starts.
+  const std::string& scene() const { return scene_; }
+  bool live() const { return live_; }
+  double outputStep() const { return output_step_; }
+
+  // Sensor columns (without t), fixed before the run starts.
+  const std::vector<std::string>& columns() const { return columns_; }
+  RunStatus status() const;
+  bool finished() const;
+  // Sensor columns (without t) and the rows so far, row-major [t, values...].
+  void results(std::vector<std::string>& columns, std::vector<double>& rows) const;
+  // The last row's values (t first), empty before the first row.
+  std::vector<double> lastRow() const;
+
+  // Frames: the recorded ones by index, and the latest one produced (recorded or not).
+  std::size_t frameCount() const;
+  bool frame(std::size_t i, Frame& out) const;
+  bool latestFrame(Frame& out) const;
+  // Grows with every new frame and status change (stream clients poll it).
+  std::uint64_t version() const { return version_.load(); }
+
+  // Asks the run to stop; a queued run is cancelled at once. False when it has finished.
+  bool cancel();
+
+ private:
+  friend class RunManager;
+  Run() = default;
+  void execute();
+
+  std::string id_, model_, scene_;
+  bool live_ = false;
+  double output_step_ = 0.0;
+  std::size_t max_frame_bytes_ = 0;
+  std::unique_ptr<Simulation> sim_;  // released when the run ends
+  std::atomic<bool> cancel_{false};
+  std::atomic<std::uint64_t> version_{0};
+
+  mutable std::mutex m_;
+  RunStatus st_;
+  std::vector<std::string> columns_;
+  std::vector<double> rows_;
+  std::vector<Frame> frames_;
+  std::size_t frame_bytes_ = 0;
+  Frame latest_;
+};
+
+// A batch: the swept paths, each run's values (JSON text) and the runs.
+struct Batch {
+  std::string id, model;
+  std::vector<std::string> paths;
+  std::vector<std::vector<std::string>> values;  // per run, one per path
+  std::vector<std::string> columns;              // final values shown: these sensors/columns, or all
+  std::vector<std::shared_ptr<Run>> runs;
+};
+
+class RunManager {
+ public:
+  explicit RunManager(const RunLimits& limits = {});
+  ~RunManager();  // shutdown()
+
+  // Parses (text after overrides), loads referenced files from base_dir and compiles; every
+  // problem goes to `issues` (nullptr returned). Does not queue.
+  std::shared_ptr<Run> prepare(const std::string& text, const std::string& base_dir,
+                               const std::string& model_name, std::vector<spec::Issue>& issues,
+                               bool live = false);
+  // Queues prepared runs all together, or none: throws RunRefused when they do not fit.
+  void enqueue(const std::vector<std::shared_ptr<Run>>& runs);
+  std::shared_ptr<Batch> addBatch(Batch batch);
+
+  std::shared_ptr<Run> find(const std::string& id) const;
+  std::shared_ptr<Batch> findBatch(const std::string& id) const;
+  std::vector<std::shared_ptr<Run>> list() const;
+  int workers() const { return static_cast<int>(threads_.size()); }
+  const RunLimits& limits() const { return limits_; }
+
+  // Cancels every queued and running run and joins the workers. Later submissions get 503.
+  void shutdown();
+
+ private:
+  void work();
+  void forgetOld();  // with m_ held
+
+  RunLimits limits_;
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  long next_id_ = 1, next_batch_ = 1;
+  std::deque<std::shared_ptr<Run>> queue_;
+  std::map<std::string, std::shared_ptr<Run>> runs_;
+  std::deque<std::string> order_;  // run ids, oldest first
+  std::map<std::string, std::shared_ptr<Batch>> batches_;
+  std::deque<std::string> batch_order_;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace flexmbd::server

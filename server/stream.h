@@ -1,0 +1,51 @@
+// The streaming half of `flexmbd serve` (interfaces.md section 4, docs/streaming.md) over
+// websocketpp + standalone Asio, on one I/O thread: ws://HOST:PORT/stream?run=ID follows a
+// run started through REST (live while it runs, a replay of its recorded frames after), and
+// ws://HOST:PORT/stream?model=NAME starts a run of a stored model for viewing (cancelled when
+// its last client leaves). Each client gets the scene message, then binary frames (scene.h),
+// paced by its own playback clock (real time, xN, or as fast as it reads), and may pause,
+// resume, restart, seek and change speed. A client's queue is bounded: a slow client gets
+// frames dropped (counted, and told so), never slowing the solver or the other clients.
+// websocketpp stays inside stream.cpp (built with ASIO_STANDALONE).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "runs.h"
+
+namespace flexmbd::server {
+
+struct StreamOptions {
+  std::string bind = "127.0.0.1";
+  int port = 8081;                        // 0: any free port (tests)
+  std::size_t max_clients = 64;           // more get 503 at the handshake
+  std::size_t max_queue_bytes = 2 << 20;  // per client, queued and not yet written
+  double tick_s = 0.004;                  // pump period
+};
+
+class StreamServer {
+ public:
+  // Starts a run of stored model `name` for viewing; nullptr with `status` (HTTP code) and
+  // `error` when it cannot.
+  using LiveStarter =
+      std::function<std::shared_ptr<Run>(const std::string& name, int& status, std::string& error)>;
+
+  StreamServer(const StreamOptions& options, RunManager& runs, LiveStarter live);
+  ~StreamServer();
+  // Listens; returns the port (the chosen one when options.port is 0), or -1 on failure.
+  int bind();
+  // Serves until stop() (blocking). Call bind() first.
+  void serve();
+  // Closes every connection (going away) and ends serve(). Safe from any thread.
+  void stop();
+  // Connected clients (any thread).
+  std::size_t clients() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace flexmbd::server

@@ -1,0 +1,266 @@
+// Runs and batches of `flexmbd serve` over REST against a real server on loopback
+// (interfaces.md section 3): stored and inline models with overrides, status, results as CSV
+// and JSON, failed runs that keep their rows, cancel, the queue limit (429), a batch sweep and
+// its summary table, the schema, and every error path with a 4xx and a message.
+#include "live_server.h"
+
+#include <gtest/gtest.h>
+
+#include <httplib.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace flexmbd::server {
+namespace {
+
+using nlohmann::json;
+using testing::LiveServer;
+
+// Compound pendulum released from the horizontal (models/pendulum.json, shortened).
+const char* kPendulum = R"J({"name": "pend",
+  "bodies": [{"name": "ball", "type": "rigid", "mass": 1, "inertia": [0.001, 0.001, 0.001],
+              "position": [1, 0, 0]}],
+  "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
+              "a": {"body": "ball", "point": [-1, 0, 0]}, "b": {"body": "ground"}}],
+  "sensors": [{"name": "ball", "type": "position", "at": {"body": "ball"}},
+              {"name": "e", "type": "energy"}],
+  "solver": {"t_end": 0.5, "integrator": "hht", "step": 1e-3, "output_step": 1e-2}})J";
+
+// A stiff spring integrated explicitly: diverges early (as in the CLI's failed-run test).
+const char* kDiverging = R"J({"gravity": [0, 0, 0],
+  "bodies": [{"name": "m", "type": "rigid", "mass": 1.0, "inertia": [0.01, 0.01, 0.01], "position": [1.01, 0, 0]}],
+  "forces": [{"name": "s", "type": "spring_damper", "a": {"body": "m"}, "b": {"body": "ground"},
+              "stiffness": 1e9, "free_length": 1.0}],
+  "sensors": [{"name": "p", "type": "position", "at": {"body": "m"}}],
+  "solver": {"t_end": 1.0, "integrator": "abm-pece", "step": 1e-3}})J";
+
+json post(httplib::Client& c, const std::string& path, const json& body, int expect) {
+  auto r = c.Post(path.c_str(), body.dump(), "application/json");
+  EXPECT_TRUE(r);
+  if (!r) return json();
+  EXPECT_EQ(r->status, expect) << r->body;
+  return json::parse(r->body);
+}
+
+// Polls a run until it has ended; its last status.
+json waitRun(httplib::Client& c, const std::string& id, double seconds = 60) {
+  json st;
+  for (int i = 0; i < seconds * 50; ++i) {
+    auto r = c.Get(("/api/runs/" + id).c_str());
+    if (!r) break;
+    st = json::parse(r->body);
+    const std::string s = st["status"];
+    if (s == "done" || s == "failed" || s == "cancelled") return st;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ADD_FAILURE() << "run " << id << " did not end: " << st.dump();
+  return st;
+}
+
+TEST(RestRuns, AStoredModelRunsWithOverridesAndGivesItsResultsAsCsvAndJson) {
+  LiveServer s;
+  s.writeModel("pend", kPendulum);
+  httplib::Client c("127.0.0.1", s.port);
+  const json started = post(c, "/api/runs", {{"model", "pend"}, {"set", {{"solver.t_end", 0.3}}}}, 202);
+  const std::string id = started["id"];
+  EXPECT_TRUE(started["status"] == "queued" || started["status"] == "running") << started;
+  const json st = waitRun(c, id);
+  EXPECT_EQ(st["status"], "done") << st;
+  EXPECT_DOUBLE_EQ(st["t"].get<double>(), 0.3);  // the override took
+  EXPECT_EQ(st["t_end"], 0.3);
+  EXPECT_GT(st["steps"].get<long>(), 290);
+  EXPECT_GT(st["cpu_s"].get<double>(), 0.0);
+  EXPECT_TRUE(st["error"].is_null());
+  EXPECT_EQ(st["rows"], 31);
+
+  auto r = c.Get(("/api/runs/" + id + "/result?format=csv").c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/csv");
+  EXPECT_EQ(r->body.substr(0, r->body.find('\n')),
+            "t,ball.x,ball.y,ball.z,e.kinetic,e.potential,e.strain,e.total");
+  EXPECT_EQ(std::count(r->body.begin(), r->body.end(), '\n'), 32);
+  // The same through Accept, and as JSON columns.
+  r = c.Get(("/api/runs/" + id + "/result").c_str(), {{"Accept", "text/csv"}});
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/csv");
+  r = c.Get(("/api/runs/" + id + "/result").c_str());
+  const json res = json::parse(r->body);
+  EXPECT_EQ(res["columns"][0], "t");
+  const auto& t = res["data"]["t"];
+  const auto& x = res["data"]["ball.x"];
+  const auto& z = res["data"]["ball.z"];
+  ASSERT_EQ(t.size(), 31u);
+  EXPECT_EQ(t[0], 0.0);
+  EXPECT_DOUBLE_EQ(t[30].get<double>(), 0.3);
+  // Reference: the ball stays on its 1 m circle about the pivot (the revolute joint).
+  for (std::size_t i = 0; i < t.size(); ++i)
+    EXPECT_NEAR(std::hypot(x[i].get<double>(), z[i].get<double>()), 1.0, 1e-6);
+  // And the energy is conserved by HHT to its numerical damping (small over 0.3 s).
+  EXPECT_NEAR(res["data"]["e.total"][30].get<double>(), 0.0, 1e-3);
+  // Listed.
+  const json list = json::parse(c.Get("/api/runs")->body);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["id"], id);
+  EXPECT_EQ(list[0]["model"], "pend");
+}
+
+TEST(RestRuns, AnInlineModelRunsAndAFailedRunSaysWhyAndKeepsItsRows) {
+  LiveServer s;
+  httplib::Client c("127.0.0.1", s.port);
+  const json inline_run = post(c, "/api/runs", {{"model", json::parse(kPendulum)}}, 202);
+  EXPECT_EQ(waitRun(c, inline_run["id"])["status"], "done");
+  const json failing = post(c, "/api/runs", {{"model", json::parse(kDiverging)}}, 202);
+  const json st = waitRun(c, failing["id"]);
+  EXPECT_EQ(st["status"], "failed");
+  const std::string why = st["error"];
+  EXPECT_NE(why.find("at t = "), std::string::npos) << why;
+  EXPECT_GE(st["rows"].get<int>(), 2);
+  const auto r = c.Get(("/api/runs/" + st["id"].get<std::string>() + "/result?format=csv").c_str());
+  EXPECT_EQ(r->get_header_value("X-Run-Status"), "failed");
+  EXPECT_GE(std::count(r->body.begin(), r->body.end(), '\n'), 3);
+}
+
+TEST(RestRuns, BadRequestsGetA4xxWithAMessage) {
+  LiveServer s;
+  s.writeModel("pend", kPendulum);
+  httplib::Client c("127.0.0.1", s.port);
+  auto message = [](const json& j) { return j.contains("error") ? j["error"].get<std::string>() : j.dump(); };
+  EXPECT_NE(message(post(c, "/api/runs", json::array(), 400)).find("object"), std::string::npos);
+  auto r = c.Post("/api/runs", "{not json", "application/json");
+  EXPECT_EQ(r->status, 400);
+  EXPECT_NE(message(json::parse(r->body)).find("not valid JSON"), std::string::npos);
+  EXPECT_NE(message(post(c, "/api/runs", json::object(), 400)).find("model"), std::string::npos);
+  post(c, "/api/runs", {{"model", "nothing-here"}}, 404);
+  post(c, "/api/runs", {{"model", "../etc/passwd"}}, 400);
+  post(c, "/api/runs", {{"model", 3}}, 400);
+  post(c, "/api/runs", {{"model", "pend"}, {"colour", 1}}, 400);
+  post(c, "/api/runs", {{"model", "pend"}, {"set", "solver.step=1"}}, 400);
+  // An override path that names nothing, and one that makes the model invalid: every
+  // problem with its path.
+  json e = post(c, "/api/runs", {{"model", "pend"}, {"set", {{"bodies.nobody.mass", 1}}}}, 400);
+  ASSERT_TRUE(e.contains("errors")) << e;
+  EXPECT_NE(e["errors"][0]["path"].get<std::string>().find("bodies.nobody"), std::string::npos) << e;
+  e = post(c, "/api/runs", {{"model", "pend"}, {"set", {{"bodies.ball.mass", -1}, {"solver.step", 0}}}}, 400);
+  ASSERT_EQ(e["errors"].size(), 2u) << e;
+  EXPECT_EQ(e["errors"][0]["path"], "bodies.ball.mass");
+  EXPECT_EQ(e["errors"][1]["path"], "solver.step");
+  // Unknown runs and batches.
+  EXPECT_EQ(c.Get("/api/runs/r999")->status, 404);
+  EXPECT_EQ(c.Get("/api/runs/r999/result")->status, 404);
+  EXPECT_EQ(c.Delete("/api/runs/r999")->status, 404);
+  EXPECT_EQ(c.Get("/api/batch/b999")->status, 404);
+  // A run that would record more than the server keeps is refused up front.
+  e = post(c, "/api/runs", {{"model", "pend"}, {"set", {{"solver.t_end", 1e6}, {"solver.output_step", 1e-3}}}}, 400);
+  EXPECT_EQ(e["errors"][0]["path"], "solver.output_step") << e;
+  // Nothing was queued by any of these.
+  EXPECT_EQ(json::parse(c.Get("/api/runs")->body).size(), 0u);
+}
+
+TEST(RestRuns, ARunCanBeCancelledAndAFullQueueGets429) {
+  ServerOptions o;
+  o.runs.workers = 1;
+  o.runs.max_queued = 2;
+  LiveServer s(o);
+  s.writeModel("pend", kPendulum);
+  httplib::Client c("127.0.0.1", s.port);
+  // A long run occupies the only worker; two more fill the queue; the fourth is refused.
+  const json longer = {{"model", "pend"}, {"set", {{"solver.t_end", 1e4}, {"solver.output_step", 1.0}}}};
+  const std::string running = post(c, "/api/runs", longer, 202)["id"];
+  for (int i = 0; i < 100; ++i) {
+    if (json::parse(c.Get(("/api/runs/" + running).c_str())->body)["status"] == "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const std::string q1 = post(c, "/api/runs", longer, 202)["id"];
+  const std::string q2 = post(c, "/api/runs", longer, 202)["id"];
+  auto r = c.Post("/api/runs", longer.dump(), "application/json");
+  EXPECT_EQ(r->status, 429) << r->body;
+  EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+  EXPECT_NE(json::parse(r->body)["error"].get<std::string>().find("queued"), std::string::npos);
+  // A batch that does not fit is refused whole.
+  r = c.Post("/api/batch", json{{"model", "pend"}, {"sweep", {{"solver.step", {1e-3, 2e-3}}}}}.dump(),
+             "application/json");
+  EXPECT_EQ(r->status, 429) << r->body;
+  // Cancel: the queued one at once, the running one at its next step.
+  const json cq = json::parse(c.Delete(("/api/runs/" + q1).c_str())->body);
+  EXPECT_EQ(cq["status"], "cancelled");
+  EXPECT_EQ(c.Delete(("/api/runs/" + running).c_str())->status, 200);
+  const json cr = waitRun(c, running);
+  EXPECT_EQ(cr["status"], "cancelled");
+  EXPECT_LT(cr["t"].get<double>(), 1e4);
+  EXPECT_GT(cr["rows"].get<int>(), 0);  // what it computed is kept
+  // Cancelling an ended run is a conflict, not a crash.
+  EXPECT_EQ(c.Delete(("/api/runs/" + running).c_str())->status, 409);
+  EXPECT_EQ(c.Delete(("/api/runs/" + q2).c_str())->status, 200);
+  EXPECT_EQ(waitRun(c, q2)["status"], "cancelled");
+}
+
+TEST(RestRuns, ABatchSweepsTheCartesianProductAndSummarizesEachRun) {
+  LiveServer s;
+  s.writeModel("pend", kPendulum);
+  httplib::Client c("127.0.0.1", s.port);
+  // The step and the integrator change the motion by their error only: the six runs agree
+  // with each other to 1e-4 m (the integrators' own error tests are in tests/integrators).
+  nlohmann::ordered_json sweep;
+  sweep["solver.step"] = {1e-3, 5e-4, 2.5e-4};
+  sweep["solver.integrator"] = {"hht", "abm-pece"};
+  nlohmann::ordered_json body;
+  body["model"] = "pend";
+  body["set"] = {{"solver.t_end", 0.4}};
+  body["sweep"] = sweep;
+  body["sensors"] = {"ball"};
+  auto r = c.Post("/api/batch", body.dump(), "application/json");
+  ASSERT_EQ(r->status, 202) << r->body;
+  const json started = json::parse(r->body);
+  ASSERT_EQ(started["runs"].size(), 6u);
+  for (const auto& id : started["runs"]) waitRun(c, id);
+  const json b = json::parse(c.Get(("/api/batch/" + started["id"].get<std::string>()).c_str())->body);
+  EXPECT_EQ(b["status"], "done");
+  EXPECT_EQ(b["paths"], json::array({"solver.step", "solver.integrator"}));
+  ASSERT_EQ(b["rows"].size(), 6u);
+  // The last path varies fastest.
+  EXPECT_EQ(b["rows"][0]["values"]["solver.step"], 1e-3);
+  EXPECT_EQ(b["rows"][0]["values"]["solver.integrator"], "hht");
+  EXPECT_EQ(b["rows"][1]["values"]["solver.integrator"], "abm-pece");
+  EXPECT_EQ(b["rows"][5]["values"]["solver.step"], 2.5e-4);
+  EXPECT_EQ(b["rows"][5]["steps"], 1600);
+  const double z0 = b["rows"][0]["final"]["ball.z"];
+  for (const auto& row : b["rows"]) {
+    EXPECT_EQ(row["status"], "done");
+    EXPECT_GT(row["cpu_s"].get<double>(), 0.0);
+    EXPECT_EQ(row["final"].size(), 3u);  // only the chosen sensor's columns
+    EXPECT_NEAR(row["final"]["ball.z"].get<double>(), z0, 1e-4) << row;
+  }
+  // The same table as CSV.
+  r = c.Get(("/api/batch/" + started["id"].get<std::string>() + "?format=csv").c_str());
+  EXPECT_EQ(r->body.substr(0, r->body.find('\n')),
+            "run,solver.step,solver.integrator,status,cpu_s,t,steps,ball.x,ball.y,ball.z");
+  EXPECT_EQ(std::count(r->body.begin(), r->body.end(), '\n'), 7);
+  // A sweep with an invalid value is refused whole, naming the run and the path.
+  nlohmann::ordered_json bad = body;
+  bad["sweep"] = {{"bodies.ball.mass", {1.0, -1.0}}};
+  r = c.Post("/api/batch", bad.dump(), "application/json");
+  ASSERT_EQ(r->status, 400) << r->body;
+  const json e = json::parse(r->body)["errors"];
+  ASSERT_EQ(e.size(), 1u) << e;
+  EXPECT_EQ(e[0]["run"], 1);
+  EXPECT_EQ(e[0]["path"], "bodies.ball.mass");
+  bad["sweep"] = {{"bodies.ball.mass", json::array()}};
+  EXPECT_EQ(c.Post("/api/batch", bad.dump(), "application/json")->status, 400);
+  bad.erase("sweep");
+  EXPECT_EQ(c.Post("/api/batch", bad.dump(), "application/json")->status, 400);
+}
+
+TEST(RestRuns, TheSchemaDescribesTheModelFormat) {
+  LiveServer s;
+  httplib::Client c("127.0.0.1", s.port);
+  const auto r = c.Get("/api/schema");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  const json schema = json::parse(r->body);
+  ASSERT_TRUE(schema.contains("definitions"));
+  EXPECT_TRUE(schema["definitions"].contains("solver"));
+}
+
+}  // namespace
+}  // namespace flexmbd::server
