@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -205,6 +206,7 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--bind") o.bind = v;
       else if (a == "--models") o.models = v;
       else if (a == "--web") o.web = v;
+      else if (a == "--default-model") o.default_model = v;
       else if (a == "--workers") o.runs.workers = std::stoi(v);
       else if (a == "--max-queued") o.runs.max_queued = std::stoul(v);
       else if (a == "--max-clients") o.max_stream_clients = std::stoul(v);
@@ -218,6 +220,19 @@ int serve(const std::vector<std::string>& args) {
     store = std::make_unique<server::ModelStore>(o.models);
   } catch (const std::exception& e) {
     std::cerr << "flexmbd serve: " << e.what() << "\n";
+    return 2;
+  }
+  // The model the page opens first: --default-model, else the seed's modal beam when the
+  // folder has it, else the first model.
+  if (o.default_model.empty()) {
+    const auto names = store->list();
+    if (std::find(names.begin(), names.end(), "seed-modal-beam") != names.end())
+      o.default_model = "seed-modal-beam";
+    else if (!names.empty())
+      o.default_model = names.front();
+  } else if (std::string why; !server::validModelName(o.default_model, why) ||
+                                !store->read(o.default_model)) {
+    std::cerr << "flexmbd serve: no model '" << o.default_model << "' in " << o.models << "\n";
     return 2;
   }
   server::RunManager runs(o.runs);
@@ -268,7 +283,8 @@ int serve(const std::vector<std::string>& args) {
     std::cerr << "flexmbd serve: cannot listen on " << o.bind << ":" << o.port << "\n";
     return 3;
   }
-  std::cout << "flexmbd serve: http://" << o.bind << ":" << port << "/ (models: " << o.models
+  std::cout << "flexmbd serve: http://" << o.bind << ":" << port << "/ (default model: "
+            << (o.default_model.empty() ? "none" : o.default_model) << ", models: " << o.models
             << ", stream: ws://" << o.bind << ":" << ws_port << "/stream, " << runs.workers()
             << " workers)" << std::endl;
   // SIGINT/SIGTERM stop the server from a watcher thread (not from the signal handler):

@@ -22,7 +22,8 @@ void usage() {
                "  flexmbd check MODEL.json\n"
                "  flexmbd modes MODEL.json BODY\n"
                "  flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]\n"
-               "                [--web DIR]\n";
+               "                [--web DIR] [--default-model NAME] [--workers N] [--max-queued N]\n"
+               "                [--max-clients N]\n";
 }
 
 }  // namespace

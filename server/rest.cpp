@@ -168,7 +168,11 @@ void RestServer::Impl::routes() {
     error(res, 500, what);
   });
   http.Get("/api/config", [this](const httplib::Request&, httplib::Response& res) {
-    reply(res, 200, json{{"ws_port", options.ws_port}});
+    reply(res, 200, json{{"ws_port", options.ws_port},
+                         {"default_model", options.default_model},
+                         {"workers", runs.workers()},
+                         {"max_queued", runs.limits().max_queued},
+                         {"max_stream_clients", options.max_stream_clients}});
   });
   http.Get("/api/models", [this](const httplib::Request&, httplib::Response& res) {
     json list = json::array();

@@ -19,6 +19,7 @@ struct ServerOptions {
   int ws_port = 8081;
   std::string models = "models";
   std::string web = "web";
+  std::string default_model;   // the model the page opens first ("" = none)
   size_t max_body = 8 << 20;   // bytes
   RunLimits runs;
   std::size_t max_stream_clients = 64;
