@@ -395,9 +395,28 @@ void RestServer::Impl::batchRoutes() {
   http.Get(R"(/api/batch/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
     const auto b = runs.findBatch(req.matches[1]);
     if (!b) return error(res, 404, "no batch '" + std::string(req.matches[1]) + "'");
+    // The chosen columns (a sensor name chooses all of its columns; all by default), over
+    // every run in order of first appearance: runs of a sweep over the formulation have
+    // different columns (modal coordinates), and a run without one leaves it empty.
+    const auto chosen = [&](const std::string& column) {
+      return b->columns.empty() ||
+             std::any_of(b->columns.begin(), b->columns.end(), [&](const std::string& n) {
+               return column == n || column.rfind(n + ".", 0) == 0;
+             });
+    };
+    std::vector<std::string> header;
+    for (const auto& run : b->runs)
+      for (const auto& c : run->columns())
+        if (chosen(c) && std::find(header.begin(), header.end(), c) == header.end())
+          header.push_back(c);
     json rows = json::array();
     std::size_t finished = 0;
     std::ostringstream csv;
+    csv << "run";
+    for (const auto& p : b->paths) csv << "," << p;
+    csv << ",status,cpu_s,t,steps";
+    for (const auto& c : header) csv << "," << c;
+    csv << "\n";
     for (std::size_t k = 0; k < b->runs.size(); ++k) {
       const auto& run = b->runs[k];
       const RunStatus st = run->status();
@@ -406,33 +425,19 @@ void RestServer::Impl::batchRoutes() {
       json values = json::object(), final_values = json::object();
       for (std::size_t a = 0; a < b->paths.size(); ++a)
         values[b->paths[a]] = json::parse(b->values[k][a]);
-      // The chosen columns (a sensor name chooses all of its columns), all by default.
-      std::vector<std::size_t> chosen;
-      for (std::size_t c = 0; c < columns.size(); ++c)
-        if (b->columns.empty() ||
-            std::any_of(b->columns.begin(), b->columns.end(), [&](const std::string& n) {
-              return columns[c] == n || columns[c].rfind(n + ".", 0) == 0;
-            }))
-          chosen.push_back(c);
-      for (std::size_t c : chosen)
-        final_values[columns[c]] = c + 1 < last.size() ? number(last[c + 1]) : json(nullptr);
-      if (st.status == "done" || st.status == "failed" || st.status == "cancelled") ++finished;
-      if (wantsCsv(req)) {
-        if (k == 0) {
-          csv << "run";
-          for (const auto& p : b->paths) csv << "," << p;
-          csv << ",status,cpu_s,t,steps";
-          for (std::size_t c : chosen) csv << "," << columns[c];
-          csv << "\n";
-        }
-        csv << st.id;
-        for (const auto& v : b->values[k]) csv << "," << v;
-        csv << "," << st.status << "," << io::formatNumber(st.cpu_s) << ","
-            << io::formatNumber(st.t) << "," << st.steps;
-        for (std::size_t c : chosen)
-          csv << "," << (c + 1 < last.size() ? io::formatNumber(last[c + 1]) : "");
-        csv << "\n";
+      csv << st.id;
+      for (const auto& v : b->values[k]) csv << "," << v;
+      csv << "," << st.status << "," << io::formatNumber(st.cpu_s) << ","
+          << io::formatNumber(st.t) << "," << st.steps;
+      for (const auto& name : header) {
+        const auto at = std::find(columns.begin(), columns.end(), name);
+        const std::size_t c = static_cast<std::size_t>(at - columns.begin()) + 1;  // t first
+        const bool has = at != columns.end() && c < last.size();
+        if (at != columns.end()) final_values[name] = has ? number(last[c]) : json(nullptr);
+        csv << "," << (has ? io::formatNumber(last[c]) : "");
       }
+      csv << "\n";
+      if (st.status == "done" || st.status == "failed" || st.status == "cancelled") ++finished;
       rows.push_back({{"run", st.id}, {"values", values}, {"status", st.status},
                       {"cpu_s", st.cpu_s}, {"t", st.t}, {"steps", st.steps},
                       {"error", st.error.empty() ? json(nullptr) : json(st.error)},
@@ -441,7 +446,7 @@ void RestServer::Impl::batchRoutes() {
     if (wantsCsv(req)) return res.set_content(csv.str(), "text/csv");
     const std::string status = finished == b->runs.size() ? "done" : "running";
     reply(res, 200, json{{"id", b->id}, {"model", b->model}, {"paths", b->paths},
-                         {"status", status}, {"finished", finished},
+                         {"columns", header}, {"status", status}, {"finished", finished},
                          {"count", b->runs.size()}, {"rows", rows}});
   });
 }

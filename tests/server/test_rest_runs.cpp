@@ -9,6 +9,7 @@
 #include <httplib.h>
 
 #include <cmath>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 namespace flexmbd::server {
@@ -249,6 +250,43 @@ TEST(RestRuns, ABatchSweepsTheCartesianProductAndSummarizesEachRun) {
   EXPECT_EQ(c.Post("/api/batch", bad.dump(), "application/json")->status, 400);
   bad.erase("sweep");
   EXPECT_EQ(c.Post("/api/batch", bad.dump(), "application/json")->status, 400);
+}
+
+TEST(RestRuns, ABatchOverTheFormulationLinesUpColumnsThatOnlySomeRunsHave) {
+  LiveServer s;
+  // A cantilever with a tip sensor and a modal-coordinates sensor (columns only when modal).
+  s.writeModel("arm", R"J({"name": "arm",
+    "bodies": [{"name": "arm", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0],
+      "section": {"shape": "rectangle", "width": 0.02, "height": 0.01},
+      "material": {"density": 7800, "youngs_modulus": 2e11},
+      "formulation": {"type": "modal", "modes": 2, "fe_elements": 6, "elements": 4}}],
+    "joints": [{"name": "root", "type": "fixed", "a": {"body": "arm", "s": 0}, "b": {"body": "ground"}}],
+    "sensors": [{"name": "modes", "type": "modal_coordinates", "body": "arm"},
+                {"name": "tip", "type": "position", "at": {"body": "arm", "s": 1}, "component": "z"}],
+    "solver": {"t_end": 0.01, "integrator": "hht", "step": 1e-3}})J");
+  httplib::Client c("127.0.0.1", s.port);
+  const json started = post(c, "/api/batch",
+                            {{"model", "arm"},
+                             {"sweep", {{"bodies.arm.formulation.type", {"ancf-cable", "modal"}}}}}, 202);
+  for (const auto& id : started["runs"]) EXPECT_EQ(waitRun(c, id)["status"], "done");
+  const std::string b = "/api/batch/" + started["id"].get<std::string>();
+  const json table = json::parse(c.Get(b.c_str())->body);
+  EXPECT_EQ(table["columns"], json::array({"tip.z", "modes.a1", "modes.a2"}));
+  EXPECT_FALSE(table["rows"][0]["final"].contains("modes.a1"));
+  EXPECT_TRUE(table["rows"][1]["final"].contains("modes.a1"));
+  // Both ran the beam (the formulations themselves are compared in tests/bodies): the tip
+  // has moved down under gravity in each.
+  EXPECT_LT(table["rows"][0]["final"]["tip.z"].get<double>(), 0.0);
+  EXPECT_LT(table["rows"][1]["final"]["tip.z"].get<double>(), 0.0);
+  const std::string csv = c.Get((b + "?format=csv").c_str())->body;
+  std::istringstream lines(csv);
+  std::string line;
+  std::vector<std::string> got;
+  while (std::getline(lines, line)) got.push_back(line);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0], "run,bodies.arm.formulation.type,status,cpu_s,t,steps,tip.z,modes.a1,modes.a2");
+  for (const auto& l : got) EXPECT_EQ(std::count(l.begin(), l.end(), ','), 8) << l;
+  EXPECT_EQ(got[1].substr(got[1].size() - 2), ",,");  // the cable has no modal coordinates
 }
 
 TEST(RestRuns, TheSchemaDescribesTheModelFormat) {
