@@ -69,6 +69,22 @@ bool Run::latestFrame(Frame& out) const {
   return true;
 }
 
+std::size_t Run::bytes() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return rows_.size() * sizeof(double) + frame_bytes_;
+}
+
+void Run::release() {
+  std::lock_guard<std::mutex> lock(m_);
+  const std::size_t w = columns_.size() + 1;
+  if (rows_.size() > w) rows_.erase(rows_.begin(), rows_.end() - static_cast<long>(w));
+  rows_.shrink_to_fit();
+  frames_.clear();
+  frames_.shrink_to_fit();
+  frame_bytes_ = 0;
+  latest_ = Frame{};
+}
+
 bool Run::cancel() {
   {
     std::lock_guard<std::mutex> lock(m_);
@@ -230,15 +246,22 @@ std::shared_ptr<Batch> RunManager::addBatch(Batch batch) {
 }
 
 void RunManager::forgetOld() {
-  // Finished runs beyond the limit, oldest first; unfinished ones are always kept.
-  std::size_t finished = 0;
-  for (const auto& id : order_)
-    if (runs_[id]->finished()) ++finished;
-  for (auto it = order_.begin(); it != order_.end() && finished > limits_.max_kept;) {
-    if (runs_[*it]->finished()) {
+  // Finished runs beyond the count or memory limit, oldest first; unfinished ones are always
+  // kept (their memory is bounded per run).
+  std::size_t finished = 0, bytes = 0;
+  for (const auto& id : order_) {
+    const auto& r = runs_[id];
+    if (r->finished()) ++finished, bytes += r->bytes();
+  }
+  for (auto it = order_.begin();
+       it != order_.end() && (finished > limits_.max_kept || bytes > limits_.max_kept_bytes);) {
+    const auto& r = runs_[*it];
+    if (r->finished()) {
+      --finished;
+      bytes -= std::min(bytes, r->bytes());
+      r->release();  // a batch may still hold it
       runs_.erase(*it);
       it = order_.erase(it);
-      --finished;
     } else {
       ++it;
     }
@@ -275,6 +298,8 @@ void RunManager::work() {
       queue_.pop_front();
     }
     run->execute();
+    std::lock_guard<std::mutex> lock(m_);
+    forgetOld();
   }
 }
 

@@ -33,6 +33,7 @@ struct RunLimits {
   std::size_t max_batches_kept = 64;
   std::size_t max_result_values = 8 << 20; // sensor values (t included) per run: refused above
   std::size_t max_frame_bytes = 64 << 20;  // recorded frames per run: later frames live only
+  std::size_t max_kept_bytes = std::size_t(1) << 30;  // results + frames of finished runs kept
 };
 
 // A refused submission: the queue is full (429, retry later) or the server is stopping (503).
@@ -88,6 +89,9 @@ class Run {
   // Grows with every new frame and status change (stream clients poll it).
   std::uint64_t version() const { return version_.load(); }
 
+  // Memory held by its results and recorded frames (bytes).
+  std::size_t bytes() const;
+
   // Asks the run to stop; a queued run is cancelled at once. False when it has finished.
   bool cancel();
 
@@ -95,6 +99,8 @@ class Run {
   friend class RunManager;
   Run() = default;
   void execute();
+  // Frees the results and frames of a forgotten run but its last row (batch tables show it).
+  void release();
 
   std::string id_, model_, scene_;
   bool live_ = false;
@@ -147,7 +153,7 @@ class RunManager {
 
  private:
   void work();
-  void forgetOld();  // with m_ held
+  void forgetOld();  // with m_ held: past max_kept runs or max_kept_bytes, oldest finished first
 
   RunLimits limits_;
   mutable std::mutex m_;

@@ -204,15 +204,29 @@ TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
   const auto r = client.Get("/api/models");
   ASSERT_TRUE(r);
   EXPECT_NE(r->body.find("seed-modal-beam"), std::string::npos);
+  EXPECT_NE(text.find("default model: seed-modal-beam"), std::string::npos) << text;
+  // A long run is going when SIGTERM comes: it is cancelled, and the server still stops.
+  const auto run = client.Post("/api/runs",
+                               R"({"model": "pendulum", "set": {"solver.t_end": 1e5, "solver.output_step": 1}})",
+                               "application/json");
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->status, 202) << run->body;
+  bool running = false;
+  for (int i = 0; i < 100 && !running; ++i) {
+    usleep(20000);
+    const auto st = client.Get("/api/runs/r1");
+    running = st && st->body.find("\"status\":\"running\"") != std::string::npos;
+  }
+  EXPECT_TRUE(running);
   std::string pid = slurp(pidfile);
   while (!pid.empty() && pid.back() == '\n') pid.pop_back();
   EXPECT_EQ(std::system(("kill -TERM " + pid).c_str()), 0);
   // Gone, or a zombie waiting for a reaper (containers may have none as PID 1).
-  const auto running = [&] {
+  const auto alive = [&] {
     return std::system(("ps -o stat= -p " + pid + " | grep -qv Z").c_str()) == 0;
   };
-  for (int i = 0; i < 40 && running(); ++i) usleep(50000);
-  EXPECT_FALSE(running()) << "still running";
+  for (int i = 0; i < 40 && alive(); ++i) usleep(50000);
+  EXPECT_FALSE(alive()) << "still running";
 }
 
 }  // namespace
