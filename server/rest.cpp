@@ -317,16 +317,20 @@ void RestServer::Impl::runRoutes() {
       res.set_content(out.str(), "text/csv");
       return;
     }
-    json data = json::object();
+    // JSON columns: {"id", "status", "error", "columns": [names], "t": [...], "tip.z": [...]}
+    // (sensor columns always hold a '.', so they never meet the other keys).
     std::vector<std::string> names{"t"};
     names.insert(names.end(), columns.begin(), columns.end());
+    json out{{"id", st.id},
+             {"status", st.status},
+             {"error", st.error.empty() ? json(nullptr) : json(st.error)},
+             {"columns", names}};
     for (std::size_t c = 0; c < w; ++c) {
       json col = json::array();
       for (std::size_t i = c; i < rows.size(); i += w) col.push_back(number(rows[i]));
-      data[names[c]] = std::move(col);
+      out[names[c]] = std::move(col);
     }
-    reply(res, 200, json{{"id", st.id}, {"status", st.status}, {"error", st.error.empty() ? json(nullptr) : json(st.error)},
-                         {"columns", names}, {"data", std::move(data)}});
+    reply(res, 200, out);
   });
 }
 
@@ -438,10 +442,15 @@ void RestServer::Impl::batchRoutes() {
       }
       csv << "\n";
       if (st.status == "done" || st.status == "failed" || st.status == "cancelled") ++finished;
-      rows.push_back({{"run", st.id}, {"values", values}, {"status", st.status},
-                      {"cpu_s", st.cpu_s}, {"t", st.t}, {"steps", st.steps},
-                      {"error", st.error.empty() ? json(nullptr) : json(st.error)},
-                      {"final", final_values}});
+      json row{{"run", st.id}, {"values", values}, {"status", st.status},
+               {"cpu_s", st.cpu_s}, {"t", st.t}, {"steps", st.steps},
+               {"error", st.error.empty() ? json(nullptr) : json(st.error)},
+               {"final", final_values}};
+      // The same values flat in the row too ("solver.step", "tip.z"), as in the CSV table.
+      for (auto it = values.begin(); it != values.end(); ++it) row[it.key()] = it.value();
+      for (auto it = final_values.begin(); it != final_values.end(); ++it)
+        if (!row.contains(it.key())) row[it.key()] = it.value();
+      rows.push_back(std::move(row));
     }
     if (wantsCsv(req)) return res.set_content(csv.str(), "text/csv");
     const std::string status = finished == b->runs.size() ? "done" : "running";

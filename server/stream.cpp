@@ -66,7 +66,7 @@ struct StreamServer::Impl {
   struct Client {
     std::shared_ptr<Run> run;
     bool opened = false, paused = false, ended = false;
-    double speed = 1.0;        // 0: as fast as the client reads
+    double speed = 0.0;        // 0: as fast as the client reads (the default)
     std::size_t cursor = 0;    // next recorded frame
     long last_index = -1;      // index of the last frame sent
     double last_t = 0.0;       // its time

@@ -88,9 +88,9 @@ TEST(RestRuns, AStoredModelRunsWithOverridesAndGivesItsResultsAsCsvAndJson) {
   r = c.Get(("/api/runs/" + id + "/result").c_str());
   const json res = json::parse(r->body);
   EXPECT_EQ(res["columns"][0], "t");
-  const auto& t = res["data"]["t"];
-  const auto& x = res["data"]["ball.x"];
-  const auto& z = res["data"]["ball.z"];
+  const auto& t = res["t"];
+  const auto& x = res["ball.x"];
+  const auto& z = res["ball.z"];
   ASSERT_EQ(t.size(), 31u);
   EXPECT_EQ(t[0], 0.0);
   EXPECT_DOUBLE_EQ(t[30].get<double>(), 0.3);
@@ -98,7 +98,7 @@ TEST(RestRuns, AStoredModelRunsWithOverridesAndGivesItsResultsAsCsvAndJson) {
   for (std::size_t i = 0; i < t.size(); ++i)
     EXPECT_NEAR(std::hypot(x[i].get<double>(), z[i].get<double>()), 1.0, 1e-6);
   // And the energy is conserved by HHT to its numerical damping (small over 0.3 s).
-  EXPECT_NEAR(res["data"]["e.total"][30].get<double>(), 0.0, 1e-3);
+  EXPECT_NEAR(res["e.total"][30].get<double>(), 0.0, 1e-3);
   // Listed.
   const json list = json::parse(c.Get("/api/runs")->body);
   ASSERT_EQ(list.size(), 1u);
@@ -223,6 +223,8 @@ TEST(RestRuns, ABatchSweepsTheCartesianProductAndSummarizesEachRun) {
   EXPECT_EQ(b["rows"][0]["values"]["solver.step"], 1e-3);
   EXPECT_EQ(b["rows"][0]["values"]["solver.integrator"], "hht");
   EXPECT_EQ(b["rows"][1]["values"]["solver.integrator"], "abm-pece");
+  EXPECT_EQ(b["rows"][1]["solver.integrator"], "abm-pece");  // also flat, as in the CSV
+  EXPECT_EQ(b["rows"][1]["ball.z"], b["rows"][1]["final"]["ball.z"]);
   EXPECT_EQ(b["rows"][5]["values"]["solver.step"], 2.5e-4);
   EXPECT_EQ(b["rows"][5]["steps"], 1600);
   const double z0 = b["rows"][0]["final"]["ball.z"];

@@ -104,8 +104,9 @@ TEST(Stream, SceneFirstThenEveryFrameWithIncreasingTimeAndTheRunsCoordinates) {
   httplib::Client c("127.0.0.1", s.port);
   const std::string id = startRun(c, {{"model", "pend"}});
   ASSERT_TRUE(waitDone(c, id));
-  // Connected after the run ended: the scene, then its recorded frames (replay).
-  StreamClient client(uri(s, "run=" + id + "&speed=max"));
+  // Connected after the run ended: the scene, then its recorded frames (replay), by default
+  // as fast as the client reads.
+  StreamClient client(uri(s, "run=" + id));
   ASSERT_TRUE(client.waitFor([&] { return client.hasText("end"); })) << "no end message";
   const auto order = client.order();
   ASSERT_FALSE(order.empty());
@@ -124,7 +125,7 @@ TEST(Stream, SceneFirstThenEveryFrameWithIncreasingTimeAndTheRunsCoordinates) {
 
   // Reference: the run's own sensor results (the ball's centre), row by row.
   const json result = json::parse(c.Get(("/api/runs/" + id + "/result").c_str())->body);
-  const auto& tx = result["data"]["t"];
+  const auto& tx = result["t"];
   const auto frames = client.frames();
   ASSERT_EQ(frames.size(), tx.size());
   double last_t = -1;
@@ -136,8 +137,8 @@ TEST(Stream, SceneFirstThenEveryFrameWithIncreasingTimeAndTheRunsCoordinates) {
     EXPECT_GT(f.t, last_t);
     last_t = f.t;
     EXPECT_DOUBLE_EQ(f.t, tx[i].get<double>());
-    EXPECT_NEAR(f.q[at], result["data"]["ball.x"][i].get<double>(), 1e-6);
-    EXPECT_NEAR(f.q[at + 2], result["data"]["ball.z"][i].get<double>(), 1e-6);
+    EXPECT_NEAR(f.q[at], result["ball.x"][i].get<double>(), 1e-6);
+    EXPECT_NEAR(f.q[at + 2], result["ball.z"][i].get<double>(), 1e-6);
     const double qn = std::sqrt(f.q[qat] * f.q[qat] + f.q[qat + 1] * f.q[qat + 1] +
                                 f.q[qat + 2] * f.q[qat + 2] + f.q[qat + 3] * f.q[qat + 3]);
     EXPECT_NEAR(qn, 1.0, 1e-6);
@@ -146,6 +147,9 @@ TEST(Stream, SceneFirstThenEveryFrameWithIncreasingTimeAndTheRunsCoordinates) {
   EXPECT_EQ(end["status"], "done");
   EXPECT_EQ(end["sent"], frames.size());
   EXPECT_EQ(end["dropped"], 0);
+  client.send(R"({"cmd": "status"})");
+  ASSERT_TRUE(client.waitFor([&] { return client.hasText("status"); }));
+  EXPECT_EQ(lastOf(client.texts(), "status")["speed"], "max");
 }
 
 TEST(Stream, TheSceneDescribesEveryFormulationAndTheFirstFrameIsTheReferenceShape) {
@@ -246,7 +250,7 @@ TEST(Stream, PlaybackCanBePacedPausedResumedSpedUpRestartedAndSought) {
   const std::string id = startRun(c, {{"model", "pend"}, {"set", {{"solver.t_end", 2.0}}}});
   ASSERT_TRUE(waitDone(c, id));
   // Real time: 2 s of motion cannot all arrive within the first 0.3 s.
-  StreamClient client(uri(s, "run=" + id));
+  StreamClient client(uri(s, "run=" + id + "&speed=1"));
   ASSERT_TRUE(client.waitFor([&] { return client.frames_.size() >= 3; }, 10));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   client.send(R"({"cmd": "pause"})");
