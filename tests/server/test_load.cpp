@@ -5,6 +5,7 @@
 // every frame in order, the models folder holds exactly the last complete write of each
 // model, and the process's memory grew by a bounded amount.
 #include "live_server.h"
+#include "test_models.h"
 
 #include <gtest/gtest.h>
 
@@ -23,13 +24,7 @@ using testing::decodeFrame;
 using testing::LiveServer;
 using testing::StreamClient;
 
-const char* kPendulum = R"J({"name": "pend",
-  "bodies": [{"name": "ball", "type": "rigid", "mass": 1, "inertia": [0.001, 0.001, 0.001],
-              "position": [1, 0, 0]}],
-  "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-              "a": {"body": "ball", "point": [-1, 0, 0]}, "b": {"body": "ground"}}],
-  "sensors": [{"name": "ball", "type": "position", "at": {"body": "ball"}}],
-  "solver": {"t_end": 0.2, "integrator": "hht", "step": 1e-3, "output_step": 1e-2}})J";
+const std::string kPendulum = testing::pendulum(0.2);
 
 long rssKb() {
   std::ifstream in("/proc/self/status");

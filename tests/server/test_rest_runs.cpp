@@ -3,6 +3,7 @@
 // and JSON, failed runs that keep their rows, cancel, the queue limit (429), a batch sweep and
 // its summary table, the schema, and every error path with a 4xx and a message.
 #include "live_server.h"
+#include "test_models.h"
 
 #include <gtest/gtest.h>
 
@@ -18,15 +19,7 @@ namespace {
 using nlohmann::json;
 using testing::LiveServer;
 
-// Compound pendulum released from the horizontal (models/pendulum.json, shortened).
-const char* kPendulum = R"J({"name": "pend",
-  "bodies": [{"name": "ball", "type": "rigid", "mass": 1, "inertia": [0.001, 0.001, 0.001],
-              "position": [1, 0, 0]}],
-  "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-              "a": {"body": "ball", "point": [-1, 0, 0]}, "b": {"body": "ground"}}],
-  "sensors": [{"name": "ball", "type": "position", "at": {"body": "ball"}},
-              {"name": "e", "type": "energy"}],
-  "solver": {"t_end": 0.5, "integrator": "hht", "step": 1e-3, "output_step": 1e-2}})J";
+const std::string kPendulum = testing::pendulum();
 
 // A stiff spring integrated explicitly: diverges early (as in the CLI's failed-run test).
 const char* kDiverging = R"J({"gravity": [0, 0, 0],

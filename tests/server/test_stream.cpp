@@ -4,6 +4,7 @@
 // live following and replay, playback control, a stalled client that stalls nobody, live
 // model runs, and handshake errors.
 #include "live_server.h"
+#include "test_models.h"
 
 #include <gtest/gtest.h>
 
@@ -24,13 +25,7 @@ using testing::decodeFrame;
 using testing::LiveServer;
 using testing::StreamClient;
 
-const char* kPendulum = R"J({"name": "pend",
-  "bodies": [{"name": "ball", "type": "rigid", "mass": 1, "inertia": [0.001, 0.001, 0.001],
-              "position": [1, 0, 0], "shape": {"type": "sphere", "radius": 0.05}}],
-  "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-              "a": {"body": "ball", "point": [-1, 0, 0]}, "b": {"body": "ground"}}],
-  "sensors": [{"name": "ball", "type": "position", "at": {"body": "ball"}}],
-  "solver": {"t_end": 0.5, "integrator": "hht", "step": 1e-3, "output_step": 1e-2}})J";
+const std::string kPendulum = testing::pendulum();
 
 // One body of each formulation: a rigid ball, a modal beam, an ANCF cable and an ANCF plate.
 const char* kMixed = R"J({"name": "mixed",
@@ -388,9 +383,7 @@ TEST(Stream, AStalledClientLosesFramesItIsToldAboutAndStallsNobody) {
 
 TEST(Stream, AModelCanBeRunLiveForViewingAndStopsWhenItsClientLeaves) {
   LiveServer s;
-  std::string pend = kPendulum;
-  pend.replace(pend.find("\"t_end\": 0.5"), 12, "\"t_end\": 1e4");
-  s.writeModel("pend", pend);
+  s.writeModel("pend", testing::pendulum(1e4));
   httplib::Client c("127.0.0.1", s.port);
   std::string id;
   {
