@@ -91,6 +91,14 @@ struct StreamServer::Impl {
     ws.clear_error_channels(websocketpp::log::elevel::all);
     ws.init_asio();
     ws.set_reuse_addr(true);
+    // Frames are small and sent in bursts: without TCP_NODELAY, Nagle's algorithm and delayed
+    // ACKs stall a stream for ~40 ms every few dozen kB (measured: bench/stream).
+    ws.set_tcp_post_init_handler([this](Hdl h) {
+      websocketpp::lib::error_code ec;
+      WsServer::connection_ptr con = ws.get_con_from_hdl(h, ec);
+      asio::error_code aec;
+      if (!ec) con->get_socket().set_option(asio::ip::tcp::no_delay(true), aec);
+    });
     ws.set_validate_handler([this](Hdl h) { return validate(h); });
     ws.set_open_handler([this](Hdl h) { open(h); });
     ws.set_close_handler([this](Hdl h) { close(h); });

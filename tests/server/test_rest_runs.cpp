@@ -58,7 +58,9 @@ TEST(RestRuns, AStoredModelRunsWithOverridesAndGivesItsResultsAsCsvAndJson) {
   httplib::Client c("127.0.0.1", s.port);
   const json started = post(c, "/api/runs", {{"model", "pend"}, {"set", {{"solver.t_end", 0.3}}}}, 202);
   const std::string id = started["id"];
-  EXPECT_TRUE(started["status"] == "queued" || started["status"] == "running") << started;
+  // A 0.3 s pendulum may already have ended by the time the answer is written.
+  const std::string first = started["status"];
+  EXPECT_TRUE(first == "queued" || first == "running" || first == "done") << started;
   const json st = waitRun(c, id);
   EXPECT_EQ(st["status"], "done") << st;
   EXPECT_DOUBLE_EQ(st["t"].get<double>(), 0.3);  // the override took
