@@ -295,9 +295,11 @@ void RestServer::Impl::runRoutes() {
   http.Delete(R"(/api/runs/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
     const auto run = runs.find(req.matches[1]);
     if (!run) return error(res, 404, "no run '" + std::string(req.matches[1]) + "'");
-    if (!run->cancel())
-      return error(res, 409, "run " + run->id() + " has already ended (" + run->status().status + ")");
-    reply(res, 200, statusJson(run->status()));
+    // Idempotent: a run that has already ended stays as it is, and says so.
+    const bool requested = run->cancel();
+    json st = statusJson(run->status());
+    st["cancel"] = requested ? "requested" : "the run had already ended";
+    reply(res, 200, st);
   });
   http.Get(R"(/api/runs/([^/]+)/result)", [this](const httplib::Request& req,
                                                  httplib::Response& res) {

@@ -185,8 +185,11 @@ TEST(RestRuns, ARunCanBeCancelledAndAFullQueueGets429) {
   EXPECT_EQ(cr["status"], "cancelled");
   EXPECT_LT(cr["t"].get<double>(), 1e4);
   EXPECT_GT(cr["rows"].get<int>(), 0);  // what it computed is kept
-  // Cancelling an ended run is a conflict, not a crash.
-  EXPECT_EQ(c.Delete(("/api/runs/" + running).c_str())->status, 409);
+  // Cancelling an ended run changes nothing and says so (DELETE is idempotent).
+  const auto again = c.Delete(("/api/runs/" + running).c_str());
+  EXPECT_EQ(again->status, 200);
+  EXPECT_EQ(json::parse(again->body)["status"], "cancelled");
+  EXPECT_EQ(json::parse(again->body)["cancel"], "the run had already ended");
   EXPECT_EQ(c.Delete(("/api/runs/" + q2).c_str())->status, 200);
   EXPECT_EQ(waitRun(c, q2)["status"], "cancelled");
 }
