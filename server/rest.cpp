@@ -152,6 +152,11 @@ struct RestServer::Impl {
 
 void RestServer::Impl::routes() {
   http.set_payload_max_length(options.max_body);
+  // A browser keeps up to 6 idle keep-alive connections per host, and each holds one of
+  // httplib's threads until it times out: with the default 8 threads a page's polls waited
+  // seconds behind them. More threads, and idle connections released after 2 s.
+  http.new_task_queue = [] { return new httplib::ThreadPool(32); };
+  http.set_keep_alive_timeout(2);
   runRoutes();
   batchRoutes();
   http.Get("/api/schema", [](const httplib::Request&, httplib::Response& res) {

@@ -153,3 +153,32 @@ test('a beam switches formulation from the page and the runs compare in one plot
   await page.screenshot({ path: join(artifacts, 'seed-modal-beam-as-cable.png') });
   assert.deepEqual(problems, []);
 });
+
+test('playback steps and scrubs through the frames, and a mode of a modal body animates', async () => {
+  await page.selectOption('#model-select', 'seed-modal-beam');
+  await until(() => window.flexmbd.scene?.bodies?.[0]?.formulation === 'ancf-cable' ||
+                    window.flexmbd.scene?.model === 'seed-modal-beam');
+  // Back to the stored modal formulation (the previous test saved it as a cable).
+  await page.selectOption('#formulations select', 'modal');
+  await page.click('#run');
+  await until(() => window.flexmbd.scene?.bodies?.[0]?.formulation === 'modal' &&
+                    window.flexmbd.runStatus?.status === 'done' && window.flexmbd.frames.length === 1001);
+  await page.click('#play');  // pause
+  assert.equal(await page.$eval('#play', (b) => b.textContent), 'Play');
+  await page.$eval('#slider', (s) => { s.value = '100'; s.dispatchEvent(new Event('input')); });
+  await until(() => window.flexmbd.shown?.index === 100);
+  await page.click('#step');
+  await until(() => window.flexmbd.shown?.index === 101);
+  assert.ok(Math.abs((await page.evaluate(() => window.flexmbd.shown.t)) - 0.101) < 1e-9);
+  // Modes: the list gives the kept frequencies; animating one moves the picture.
+  const buttons = await page.$$eval('#modes button', (bs) => bs.map((b) => b.textContent));
+  assert.equal(buttons.length, 16, buttons.join('; '));
+  assert.match(buttons[0], /mode 1: [0-9.]+ Hz/);
+  await page.click('#modes button');
+  const a = await page.screenshot({ clip: { x: 200, y: 40, width: 840, height: 560 } });
+  await page.waitForTimeout(300);
+  const b = await page.screenshot({ clip: { x: 200, y: 40, width: 840, height: 560 } });
+  assert.ok(!a.equals(b), 'the animated mode does not move');
+  await page.screenshot({ path: join(artifacts, 'seed-modal-beam-mode1.png') });
+  assert.deepEqual(problems, []);
+});

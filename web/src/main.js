@@ -180,7 +180,7 @@ async function startRun(keepHistory) {
     app.history[app.model] = [];
   }
   if (app.ws) { app.ws.onclose = null; app.ws.close(); }
-  app.frames = []; app.cursor = -1; app.result = null; app.scene = null;
+  app.frames = []; app.cursor = -1; app.result = null; app.scene = null; app.runStatus = null;
   app.stats.framesReceived = 0; app.stats.dropped = 0;
   let model = null;
   try { model = JSON.parse(editorText()); } catch { /* the server says why */ }

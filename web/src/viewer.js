@@ -347,7 +347,7 @@ export class Viewer {
     this.helpers.add(new THREE.AxesHelper(size / 4));
     const dir = new THREE.Vector3(0.6, -1, 0.5).normalize();
     if (Math.abs(up.z) < 0.9) dir.set(0.6, 0.5, -1).normalize();
-    this.camera.position.copy(c).addScaledVector(dir, 1.3 * size);
+    this.camera.position.copy(c).addScaledVector(dir, 1.6 * size);  // room for the motion
     this.camera.near = size / 1000;
     this.camera.far = size * 100;
     this.camera.updateProjectionMatrix();
