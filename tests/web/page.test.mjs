@@ -170,6 +170,21 @@ test('playback steps and scrubs through the frames, and a mode of a modal body a
   await page.click('#step');
   await until(() => window.flexmbd.shown?.index === 101);
   assert.ok(Math.abs((await page.evaluate(() => window.flexmbd.shown.t)) - 0.101) < 1e-9);
+  // Deformation scale and colour change the picture of the same frame.
+  const view = { clip: { x: 200, y: 40, width: 840, height: 560 } };
+  const plain = await page.screenshot(view);
+  await page.fill('#scale', '50');
+  await page.dispatchEvent('#scale', 'change');
+  await page.waitForTimeout(200);
+  const scaled = await page.screenshot(view);
+  assert.ok(!plain.equals(scaled), 'the deformation scale changes nothing');
+  await page.check('#colour');
+  await page.waitForTimeout(200);
+  assert.ok(!scaled.equals(await page.screenshot(view)), 'colour by deformation changes nothing');
+  await page.screenshot({ path: join(artifacts, 'seed-modal-beam-scaled-coloured.png') });
+  await page.uncheck('#colour');
+  await page.fill('#scale', '1');
+  await page.dispatchEvent('#scale', 'change');
   // Modes: the list gives the kept frequencies; animating one moves the picture.
   const buttons = await page.$$eval('#modes button', (bs) => bs.map((b) => b.textContent));
   assert.equal(buttons.length, 16, buttons.join('; '));
