@@ -178,6 +178,9 @@ async function startRun(keepHistory) {
     completeHistory(entry);
   } else if (!keepHistory) {
     app.history[app.model] = [];
+    // Another model: the previous run is of no more use here.
+    if (app.run && !['done', 'failed', 'cancelled'].includes(app.runStatus?.status))
+      api('/api/runs/' + app.run, { method: 'DELETE' });
   }
   if (app.ws) { app.ws.onclose = null; app.ws.close(); }
   app.frames = []; app.cursor = -1; app.result = null; app.scene = null; app.runStatus = null;

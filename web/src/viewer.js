@@ -9,7 +9,7 @@ import * as S from './shapes.js';
 
 export const FORMULATION_COLOURS = {
   rigid: 0x8a8f98, modal: 0x2f6fd6, 'ancf-cable': 0xe07b00, 'ancf-beam': 0xc62828,
-  'ancf-plate': 0x2e7d32,
+  'ancf-plate': 0x43a047,
 };
 
 const RING = 10;  // vertices around a circular tube section
@@ -151,8 +151,8 @@ export class Viewer {
     this.camera.up.set(0, 0, 1);
     this.camera.position.set(3, -4, 2);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.6));
-    const sun = new THREE.DirectionalLight(0xffffff, 1.4);
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8899aa, 2.4));
+    const sun = new THREE.DirectionalLight(0xffffff, 2.2);
     sun.position.set(3, -2, 6);
     this.scene.add(sun);
     this.helpers = new THREE.Group();
