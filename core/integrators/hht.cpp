@@ -6,8 +6,24 @@
 
 namespace flexmbd {
 
-void Hht::initialize(Dae& dae, const State&) {
+Hht::Hht(const IntegratorOptions& o, Scheme scheme) : options_(o), scheme_(scheme) {
+  const double alpha = options_.alpha;
+  if (scheme_ == Scheme::Hht) {
+    beta_ = (1 - alpha) * (1 - alpha) / 4;
+    gamma_ = 0.5 - alpha;
+  } else {
+    const double rho = (1 + alpha) / (1 - alpha);
+    alpha_m_ = (2 * rho - 1) / (rho + 1);
+    alpha_f_ = rho / (rho + 1);
+    gamma_ = 0.5 + alpha_f_ - alpha_m_;
+    beta_ = (gamma_ + 0.5) * (gamma_ + 0.5) / 4;
+  }
+}
+
+void Hht::initialize(Dae& dae, const State& s) {
   const int n = dae.numCoordinates(), m = dae.numConstraints();
+  x_ = x_saved_ = s.a;  // generalized-alpha starts with x0 = a0
+  xc_ = Eigen::VectorXd::Zero(n);
   solver_ = makeKktSolver(options_.linear_solver);
   solver_->analyze(dae.kkt());
   F0_ = Ma_ = CL_ = a_ = q_ = v_ = w_ = da_ = Eigen::VectorXd::Zero(n);
@@ -17,33 +33,47 @@ void Hht::initialize(Dae& dae, const State&) {
 
 bool Hht::attempt(Dae& dae, State& s, double h) {
   const int n = dae.numCoordinates(), m = dae.numConstraints();
-  const double alpha = options_.alpha;
-  const double beta = (1 - alpha) * (1 - alpha) / 4, gamma = 0.5 - alpha;
+  const bool hht = scheme_ == Scheme::Hht;
+  // HHT weights the forces (1 + alpha) at t1 and -alpha at t0; generalized-alpha takes them
+  // at t1 only.
+  const double alpha = hht ? options_.alpha : 0.0;
+  const double beta = beta_, gamma = gamma_;
+  // The Newmark acceleration x1 = x_c + kappa a1 (HHT: x = a, x_c = 0, kappa = 1).
+  const double kappa = (1 - alpha_f_) / (1 - alpha_m_);
+  const Eigen::VectorXd& x0 = hht ? s.a : x_;
+  if (hht) xc_.setZero();
+  else xc_ = (alpha_f_ * s.a - alpha_m_ * x_) / (1 - alpha_m_);
+  const Eigen::VectorXd& xc = xc_;
   const double t1 = s.t + h;
-  // (Phi_q^T lambda - Q) at the start of the step.
-  dae.evaluate(s.t, s.q, s.v);
-  ++stats_.evaluations;
-  dae.constraintForces(s.lambda, F0_);
-  F0_ -= dae.Q();
-  const KktCoefficients c{1.0, (1 + alpha) * beta * h * h, (1 + alpha) * gamma * h, 1 + alpha};
+  // (Phi_q^T lambda - Q) at the start of the step (HHT only).
+  if (hht) {
+    dae.evaluate(s.t, s.q, s.v);
+    ++stats_.evaluations;
+    dae.constraintForces(s.lambda, F0_);
+    F0_ -= dae.Q();
+  } else {
+    F0_.setZero();
+  }
+  const double bk = beta * kappa;
+  const KktCoefficients c{1.0, (1 + alpha) * bk * h * h, (1 + alpha) * gamma * kappa * h, 1 + alpha};
   a_ = s.a;
   lambda_ = s.lambda;
-  // Convergence weights on the position correction dq = beta h^2 da.
+  // Convergence weights on the position correction dq = beta kappa h^2 da.
   w_ = (options_.tolerance * (dae.coordinateScale().array() + s.q.array().abs())).inverse();
   double merit = std::numeric_limits<double>::infinity(), theta = 1.0;
   double last_err = std::numeric_limits<double>::infinity();
   bool refactor = true;
   int backtracks = 0;
   for (int it = 0; it < options_.max_iterations + backtracks; ++it) {
-    q_ = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
-    v_ = s.v + h * ((1 - gamma) * s.a + gamma * a_);
+    q_ = s.q + h * s.v + h * h * ((0.5 - beta) * x0 + beta * (xc + kappa * a_));
+    v_ = s.v + h * ((1 - gamma) * x0 + gamma * (xc + kappa * a_));
     dae.evaluate(t1, q_, v_);
     ++stats_.evaluations;
     // Residual [r1; r2] at the iterate.
     dae.massTimes(a_, Ma_);
     dae.constraintForces(lambda_, CL_);
     rhs_.head(n) = -(Ma_ + (1 + alpha) * (CL_ - dae.Q()) - alpha * F0_);
-    rhs_.tail(m) = -dae.phi() / (beta * h * h);
+    rhs_.tail(m) = -dae.phi() / (bk * h * h);
     const double norm = rhs_.allFinite() ? rhs_.norm() : std::numeric_limits<double>::infinity();
     // Backtracking: a Newton step that increased the residual is halved (at most 6 times).
     if (norm > merit && backtracks < 6) {
@@ -75,12 +105,13 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
     dl_ = rhs_.tail(m);
     a_ += da_;
     lambda_ += dl_;
-    const double err = (beta * h * h * da_.cwiseProduct(w_)).lpNorm<Eigen::Infinity>();
+    const double err = (bk * h * h * da_.cwiseProduct(w_)).lpNorm<Eigen::Infinity>();
     refactor = err > 0.2 * last_err;
     last_err = err;
     if (err <= 1.0) {
-      s.q = s.q + h * s.v + h * h / 2 * ((1 - 2 * beta) * s.a + 2 * beta * a_);
-      s.v = s.v + h * ((1 - gamma) * s.a + gamma * a_);
+      s.q = s.q + h * s.v + h * h * ((0.5 - beta) * x0 + beta * (xc + kappa * a_));
+      s.v = s.v + h * ((1 - gamma) * x0 + gamma * (xc + kappa * a_));
+      if (!hht) x_ = xc + kappa * a_;  // x0 of the next step (x0 is x_: used above first)
       s.a = a_;
       s.lambda = lambda_;
       s.t = t1;
@@ -116,15 +147,18 @@ void Hht::step(Dae& dae, State& s, double h) {
   while (top > 0) {
     const Pending p = stack[--top];
     saved_ = s;
+    x_saved_ = x_;
     if (attempt(dae, s, p.h)) {
       ++stats_.steps;
       continue;
     }
     s = saved_;
+    x_ = x_saved_;
     ++stats_.rejected;
     if (p.level >= options_.max_halvings) {
       std::ostringstream msg;
-      msg << "HHT step from t = " << s.t << " s failed with h = " << p.h << " s: " << last_reason_;
+      msg << (scheme_ == Scheme::Hht ? "HHT" : "generalized-alpha") << " step from t = " << s.t
+          << " s failed with h = " << p.h << " s: " << last_reason_;
       throw StepFailure(msg.str());
     }
     stack[top++] = {p.h / 2, p.level + 1};

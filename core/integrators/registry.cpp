@@ -5,11 +5,12 @@
 
 namespace flexmbd {
 
-const char* integratorNames() { return "abm-pece, hht"; }
+const char* integratorNames() { return "abm-pece, hht, generalized-alpha"; }
 
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const IntegratorOptions& o) {
   if (name == "abm-pece") return std::make_unique<AbmPece>(o);
   if (name == "hht") return std::make_unique<Hht>(o);
+  if (name == "generalized-alpha") return std::make_unique<Hht>(o, Hht::Scheme::GeneralizedAlpha);
   throw std::invalid_argument("integrator '" + name + "' is not available (available: " +
                               std::string(integratorNames()) + ")");
 }

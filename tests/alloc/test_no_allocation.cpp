@@ -89,7 +89,7 @@ TEST_P(NoAllocation, StepsDoNotAllocate) {
   EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 50 steps of " << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation, ::testing::Values("abm-pece", "hht"),
+INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation, ::testing::Values("abm-pece", "hht", "generalized-alpha"),
                          [](const auto& info) {
                            return std::string(info.param) == "hht" ? "hht" : "abm_pece";
                          });

@@ -1,7 +1,9 @@
 // Properties every registered integrator must have, checked against exact references:
 //  - large-amplitude pendulum period = complete elliptic integral formula;
 //  - a conservative double pendulum keeps its energy and its constraints;
-//  - a free asymmetric body keeps its angular momentum, energy and Euler-parameter norm.
+//  - a free asymmetric body keeps its angular momentum, energy and Euler-parameter norm;
+//  - generalized-alpha damps out a mode the step does not resolve and keeps one it resolves
+//    (numerical damping rho < 1 at infinity, second order; Arnold & Bruls 2007).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -136,7 +138,40 @@ TEST_P(EveryIntegrator, FreeSpinningBodyConservesAngularMomentum) {
   EXPECT_LT(dn, 1e-8);
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "hht"),
+// A 1 kg mass on a 100 m spring (no gravity) anchored at x = -99 m, displaced 1 cm along it:
+// a linear oscillator x(t) - 1 = 1e-2 cos(omega t), omega = sqrt(k) (the spring's turning is
+// negligible along its axis).
+std::string oscillator(double stiffness, double step, double t_end) {
+  return R"({"gravity": [0, 0, 0],
+    "bodies": [{"name": "m", "type": "rigid", "mass": 1.0, "inertia": [0.01, 0.01, 0.01],
+                "position": [1.01, 0, 0]}],
+    "forces": [{"name": "s", "type": "spring_damper", "a": {"body": "m"},
+                "b": {"body": "ground", "point": [-99, 0, 0]},
+                "stiffness": )" + std::to_string(stiffness) + R"(, "free_length": 100.0}],
+    "sensors": [{"name": "p", "type": "position", "at": {"body": "m"}, "component": "x"}],
+    "solver": {"t_end": )" + std::to_string(t_end) + R"(, "integrator": "generalized-alpha",
+               "step": )" + std::to_string(step) + R"(, "alpha": -0.1}})";
+}
+
+TEST(GeneralizedAlpha, DampsAnUnresolvedModeAndKeepsAResolvedOne) {
+  // omega h = 1e5 * 1e-3 = 100: far beyond what the step resolves. With rho = 0.818 < 1 the
+  // mode dies out: after 60 steps below 1e-3 of its 1 cm (measured 2e-5). The trapezoidal rule
+  // (rho = 1) would keep all of it.
+  const Rows stiff = runModel(oscillator(1e10, 1e-3, 0.06));
+  double late = 0;
+  for (std::size_t i = stiff.t.size() - 5; i < stiff.t.size(); ++i)
+    late = std::max(late, std::abs(stiff.v[i][0] - 1.0));
+  EXPECT_LT(late, 1e-5);
+  // omega h = 10 * 1e-3 = 0.01: resolved; over 5 periods the phase error is about
+  // omega t (omega h)^2 / 12 = 2.6e-4 rad, and the amplitude is kept: x - 1 = 1e-2 cos(10 t)
+  // to 1e-5.
+  const double period = 2 * M_PI / 10;
+  const Rows soft = runModel(oscillator(100, 1e-3, 5 * period));
+  for (std::size_t i = 0; i < soft.t.size(); i += 50)
+    EXPECT_NEAR(soft.v[i][0] - 1.0, 1e-2 * std::cos(10 * soft.t[i]), 1e-5) << soft.t[i];
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "hht", "generalized-alpha"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
