@@ -61,10 +61,12 @@ TEST(Simulation, OutputStepAndStepAreHonoured) {
   EXPECT_EQ(r.stats.steps, 504);  // 500 steps, the first as 5 HHT soft-start pieces
 }
 
-TEST(Simulation, UnavailableIntegratorIsAModelError) {
-  std::string json = test::readModel("pendulum.json");
-  ASSERT_TRUE(io::applyOverrides(json, {{"solver.integrator", "\"rk45\""}}).empty());
-  EXPECT_THROW(test::build(json), std::runtime_error);
+TEST(Simulation, EveryIntegratorTheFormatNamesIsAvailable) {
+  for (const char* name : {"abm-pece", "rk45", "hht", "generalized-alpha"}) {
+    std::string json = test::readModel("pendulum.json");
+    ASSERT_TRUE(io::applyOverrides(json, {{"solver.integrator", std::string("\"") + name + "\""}}).empty());
+    EXPECT_NO_THROW(test::build(json)) << name;
+  }
 }
 
 }  // namespace

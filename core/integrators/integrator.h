@@ -19,6 +19,8 @@ struct IntegratorOptions {
   double tolerance = 1e-8;      // Newton: correction of q_i relative to (scale_i + |q_i|)
   std::string linear_solver = "klu";
   int max_halvings = 6;         // step halvings before a step is declared failed
+  double rtol = 0.0, atol = 0.0;  // adaptive integrators (rk45): local error tolerances; 0 = fixed step
+  double initial_step = 0.0;    // adaptive: the first sub-step (s)
 };
 
 struct IntegratorStats {

@@ -5,6 +5,8 @@
 // beams (with geometric stiffening) and plates included.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <atomic>
 #include <cstdlib>
 
@@ -82,16 +84,20 @@ TEST_P(NoAllocation, StepsDoNotAllocate) {
   consistentInitialConditions(sim->system(), s, "klu");
   integrator->initialize(sim->system(), s);
   // The explicit ABM needs a tiny step for the ANCF beam's and plate's thickness modes.
-  const double h = std::string(GetParam()) == "hht" ? 1e-3 : 1e-9;
+  // Implicit integrators take the scene's step; the explicit ones a tiny stable one.
+  const std::string name = GetParam();
+  const double h = name == "hht" || name == "generalized-alpha" ? 1e-3 : 1e-9;
   for (int i = 0; i < 10; ++i) integrator->step(sim->system(), s, h);
   const long before = g_mallocs.load();
   for (int i = 0; i < 50; ++i) integrator->step(sim->system(), s, h);
   EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 50 steps of " << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation, ::testing::Values("abm-pece", "hht", "generalized-alpha"),
+INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation, ::testing::Values("abm-pece", "rk45", "hht", "generalized-alpha"),
                          [](const auto& info) {
-                           return std::string(info.param) == "hht" ? "hht" : "abm_pece";
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
                          });
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "math/euler.h"
 #include "support/fixture.h"
@@ -138,6 +140,38 @@ TEST_P(EveryIntegrator, FreeSpinningBodyConservesAngularMomentum) {
   EXPECT_LT(dn, 1e-8);
 }
 
+TEST(Rk45, AdaptiveStepsMeetTheToleranceWithFewerSteps) {
+  // The large-amplitude pendulum (theta0 = 2.5 rad): position x against its value one exact
+  // period T = 4 sqrt(I_O / (m g L)) K(sin(theta0/2)) later (x(T) = x(0); I_O = 1.001 kg m^2).
+  // Tighter rtol, smaller error.
+  const double theta0 = 2.5, T = 4 * std::sqrt(1.001 / 9.81) * ellipticK(std::sin(theta0 / 2));
+  double errors[2];
+  long counts[2];
+  const char* rtols[2] = {"1e-5", "1e-9"};
+  const auto exact = [](double x) {
+    std::ostringstream o;
+    o << std::setprecision(17) << x;
+    return o.str();
+  };
+  for (int k = 0; k < 2; ++k) {
+    std::string json = pendulum("rk45", theta0);
+    json.replace(json.find("\"step\": 1e-3"), 12,
+                 "\"step\": 1e-3, \"rtol\": " + std::string(rtols[k]) + ", \"output_step\": " +
+                     exact(T / 4));
+    json.replace(json.find("\"t_end\": 6.0"), 12, "\"t_end\": " + exact(T));
+    RunResult r;
+    const Rows rows = runModel(json, &r);
+    errors[k] = std::abs(rows.v.back()[0] - rows.v.front()[0]);
+    counts[k] = r.stats.steps;
+  }
+  EXPECT_LT(errors[0], 1e-3);
+  EXPECT_LT(errors[1], 1e-6);
+  EXPECT_LT(errors[1], errors[0] / 10);
+  // The fixed-step runs take T / 1e-3 = 3900 steps; the adaptive ones far fewer at 1e-5.
+  EXPECT_LT(counts[0], 1000) << counts[0];
+  EXPECT_GT(counts[1], counts[0]);
+}
+
 // A 1 kg mass on a 100 m spring (no gravity) anchored at x = -99 m, displaced 1 cm along it:
 // a linear oscillator x(t) - 1 = 1e-2 cos(omega t), omega = sqrt(k) (the spring's turning is
 // negligible along its axis).
@@ -171,7 +205,7 @@ TEST(GeneralizedAlpha, DampsAnUnresolvedModeAndKeepsAResolvedOne) {
     EXPECT_NEAR(soft.v[i][0] - 1.0, 1e-2 * std::cos(10 * soft.t[i]), 1e-5) << soft.t[i];
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "hht", "generalized-alpha"),
+INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "rk45", "hht", "generalized-alpha"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
