@@ -130,6 +130,7 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
                            "plate stays linear");
   IntegratorOptions io;
   io.alpha = so.alpha;
+  io.rho_infinity = so.rho_infinity.value_or(-1.0);
   io.max_iterations = so.max_iterations;
   io.tolerance = so.tolerance;
   io.linear_solver = so.linear_solver;

@@ -12,7 +12,7 @@ Hht::Hht(const IntegratorOptions& o, Scheme scheme) : options_(o), scheme_(schem
     beta_ = (1 - alpha) * (1 - alpha) / 4;
     gamma_ = 0.5 - alpha;
   } else {
-    const double rho = (1 + alpha) / (1 - alpha);
+    const double rho = options_.rho_infinity >= 0 ? options_.rho_infinity : (1 + alpha) / (1 - alpha);
     alpha_m_ = (2 * rho - 1) / (rho + 1);
     alpha_f_ = rho / (rho + 1);
     gamma_ = 0.5 + alpha_f_ - alpha_m_;

@@ -19,8 +19,8 @@
 // Phi(q1) / (beta h^2 kappa) = 0 with kappa = (1 - alpha_f) / (1 - alpha_m). From the spectral
 // radius at infinity rho: alpha_m = (2 rho - 1) / (rho + 1), alpha_f = rho / (rho + 1),
 // gamma = 1/2 + alpha_f - alpha_m, beta = (gamma + 1/2)^2 / 4 (second order, unconditionally
-// stable, high frequencies damped to rho per step). rho comes from the HHT alpha of the
-// options, rho = (1 + alpha) / (1 - alpha): the same damping of high frequencies as HHT with
+// stable, high frequencies damped to rho per step). rho is options.rho_infinity, else from the
+// HHT alpha, rho = (1 + alpha) / (1 - alpha): the same damping of high frequencies as HHT with
 // that alpha (alpha = -0.1 gives rho = 0.818).
 #pragma once
 

@@ -15,6 +15,7 @@ namespace flexmbd {
 
 struct IntegratorOptions {
   double alpha = -0.1;          // HHT alpha in [-1/3, 0]
+  double rho_infinity = -1.0;   // generalized-alpha's spectral radius at infinity; < 0: from alpha
   int max_iterations = 12;      // Newton iterations per step
   double tolerance = 1e-8;      // Newton: correction of q_i relative to (scale_i + |q_i|)
   std::string linear_solver = "klu";

@@ -41,6 +41,7 @@ const Table<spec::Solver>& solverTable() {
       integer("load_steps", &Solver::load_steps, atLeast(1)),
       // Extensions (docs/model-format.md).
       number("alpha", &Solver::alpha, Limits{-1.0 / 3.0, 0.0, false, false, "in [-1/3, 0]"}),
+      number("rho_infinity", &Solver::rho_infinity, fraction()),
       integer("max_iterations", &Solver::max_iterations, atLeast(1)),
       number("tolerance", &Solver::tolerance, positive()),
       choice("linear_solver", &Solver::linear_solver, {"klu", "umfpack"}),

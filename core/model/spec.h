@@ -164,6 +164,7 @@ struct Solver {
   int load_steps = 10;                // static analysis
   // Extensions (documented in docs/model-format.md).
   double alpha = -0.1;           // HHT alpha in [-1/3, 0]
+  std::optional<double> rho_infinity;  // generalized-alpha: spectral radius at infinity, [0, 1]
   int max_iterations = 12;       // Newton iterations per step (hht) / per load step (static)
   double tolerance = 1e-8;       // Newton: scaled correction norm
   std::string linear_solver = "klu";  // "klu", "umfpack"

@@ -175,7 +175,7 @@ TEST(Rk45, AdaptiveStepsMeetTheToleranceWithFewerSteps) {
 // A 1 kg mass on a 100 m spring (no gravity) anchored at x = -99 m, displaced 1 cm along it:
 // a linear oscillator x(t) - 1 = 1e-2 cos(omega t), omega = sqrt(k) (the spring's turning is
 // negligible along its axis).
-std::string oscillator(double stiffness, double step, double t_end) {
+std::string oscillator(double stiffness, double step, double t_end, const std::string& rho = "") {
   return R"({"gravity": [0, 0, 0],
     "bodies": [{"name": "m", "type": "rigid", "mass": 1.0, "inertia": [0.01, 0.01, 0.01],
                 "position": [1.01, 0, 0]}],
@@ -184,7 +184,8 @@ std::string oscillator(double stiffness, double step, double t_end) {
                 "stiffness": )" + std::to_string(stiffness) + R"(, "free_length": 100.0}],
     "sensors": [{"name": "p", "type": "position", "at": {"body": "m"}, "component": "x"}],
     "solver": {"t_end": )" + std::to_string(t_end) + R"(, "integrator": "generalized-alpha",
-               "step": )" + std::to_string(step) + R"(, "alpha": -0.1}})";
+               "step": )" + std::to_string(step) + R"(, "alpha": -0.1)" +
+         (rho.empty() ? "" : ", \"rho_infinity\": " + rho) + "}}";
 }
 
 TEST(GeneralizedAlpha, DampsAnUnresolvedModeAndKeepsAResolvedOne) {
@@ -203,6 +204,21 @@ TEST(GeneralizedAlpha, DampsAnUnresolvedModeAndKeepsAResolvedOne) {
   const Rows soft = runModel(oscillator(100, 1e-3, 5 * period));
   for (std::size_t i = 0; i < soft.t.size(); i += 50)
     EXPECT_NEAR(soft.v[i][0] - 1.0, 1e-2 * std::cos(10 * soft.t[i]), 1e-5) << soft.t[i];
+}
+
+TEST(GeneralizedAlpha, RhoInfinitySetsTheNumericalDamping) {
+  // The same unresolved mode (omega h = 100) after 60 steps: rho = 1 is the trapezoidal rule
+  // (no numerical damping: the 1 cm stays, to its second-order amplitude error), rho = 0
+  // annihilates it faster than the default 0.818.
+  auto late = [](const std::string& rho) {
+    const Rows rows = runModel(oscillator(1e10, 1e-3, 0.06, rho));
+    double m = 0;
+    for (std::size_t i = rows.t.size() - 5; i < rows.t.size(); ++i)
+      m = std::max(m, std::abs(rows.v[i][0] - 1.0));
+    return m;
+  };
+  EXPECT_GT(late("1"), 0.5e-2);
+  EXPECT_LT(late("0"), late("0.818") / 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "rk45", "hht", "generalized-alpha"),

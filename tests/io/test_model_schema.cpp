@@ -250,7 +250,7 @@ TEST(ModelSchema, SolverKeysAreThoseTheParserAccepts) {
   for (const auto& f : fields) keys.push_back(f.at("key"));
   EXPECT_EQ(keys, (std::vector<std::string>{"analysis", "t_end", "integrator", "step", "rtol",
                                             "atol", "output_step", "load_steps", "alpha",
-                                            "max_iterations", "tolerance", "linear_solver",
+                                            "rho_infinity", "max_iterations", "tolerance", "linear_solver",
                                             "max_constraint_violation"}));
 
   // A key the schema does not list is unknown to the parser.
