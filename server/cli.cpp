@@ -241,35 +241,7 @@ int serve(const std::vector<std::string>& args) {
   so.port = o.ws_port;
   so.max_clients = o.max_stream_clients;
   // ?model=NAME: a run of the stored model, for viewing.
-  server::StreamServer stream(so, runs, [&](const std::string& name, int& status, std::string& error) {
-    std::string why;
-    if (!server::validModelName(name, why)) {
-      status = 400;
-      error = "invalid model name '" + name + "': " + why;
-      return std::shared_ptr<server::Run>();
-    }
-    const auto text = store->read(name);
-    if (!text) {
-      status = 404;
-      error = "no model '" + name + "'";
-      return std::shared_ptr<server::Run>();
-    }
-    std::vector<spec::Issue> issues;
-    auto run = runs.prepare(*text, o.models, name, issues, true);
-    if (!run) {
-      status = 400;
-      error = name + " is invalid: " + (issues.empty() ? "" : issues[0].path + ": " + issues[0].message);
-      return run;
-    }
-    try {
-      runs.enqueue({run});
-    } catch (const server::RunRefused& e) {
-      status = e.httpStatus();
-      error = e.what();
-      return std::shared_ptr<server::Run>();
-    }
-    return run;
-  });
+  server::StreamServer stream(so, runs, server::StreamServer::storedModels(*store, runs));
   const int ws_port = stream.bind();
   if (ws_port < 0) {
     std::cerr << "flexmbd serve: cannot listen on " << o.bind << ":" << o.ws_port

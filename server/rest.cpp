@@ -420,6 +420,7 @@ void RestServer::Impl::batchRoutes() {
       for (const auto& c : run->columns())
         if (chosen(c) && std::find(header.begin(), header.end(), c) == header.end())
           header.push_back(c);
+    const bool as_csv = wantsCsv(req);
     json rows = json::array();
     std::size_t finished = 0;
     std::ostringstream csv;
@@ -459,7 +460,7 @@ void RestServer::Impl::batchRoutes() {
         if (!row.contains(it.key())) row[it.key()] = it.value();
       rows.push_back(std::move(row));
     }
-    if (wantsCsv(req)) return res.set_content(csv.str(), "text/csv");
+    if (as_csv) return res.set_content(csv.str(), "text/csv");
     const std::string status = finished == b->runs.size() ? "done" : "running";
     reply(res, 200, json{{"id", b->id}, {"model", b->model}, {"paths", b->paths},
                          {"columns", header}, {"status", status}, {"finished", finished},

@@ -13,6 +13,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "model_store.h"
+
 namespace flexmbd::server {
 
 namespace {
@@ -319,6 +321,39 @@ struct StreamServer::Impl {
     });
   }
 };
+
+StreamServer::LiveStarter StreamServer::storedModels(const ModelStore& store, RunManager& runs) {
+  return [&store, &runs](const std::string& name, int& status, std::string& error) {
+    std::shared_ptr<Run> none;
+    std::string why;
+    if (!validModelName(name, why)) {
+      status = 400;
+      error = "invalid model name '" + name + "': " + why;
+      return none;
+    }
+    const auto text = store.read(name);
+    if (!text) {
+      status = 404;
+      error = "no model '" + name + "'";
+      return none;
+    }
+    std::vector<spec::Issue> issues;
+    auto run = runs.prepare(*text, store.folder(), name, issues, true);
+    if (!run) {
+      status = 400;
+      error = name + " is invalid: " + (issues.empty() ? "" : issues[0].path + ": " + issues[0].message);
+      return none;
+    }
+    try {
+      runs.enqueue({run});
+    } catch (const RunRefused& e) {
+      status = e.httpStatus();
+      error = e.what();
+      return none;
+    }
+    return run;
+  };
+}
 
 StreamServer::StreamServer(const StreamOptions& options, RunManager& runs, LiveStarter live)
     : impl_(std::make_unique<Impl>(options, runs, std::move(live))) {}

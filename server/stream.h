@@ -17,6 +17,8 @@
 
 namespace flexmbd::server {
 
+class ModelStore;
+
 struct StreamOptions {
   std::string bind = "127.0.0.1";
   int port = 8081;                        // 0: any free port (tests)
@@ -31,6 +33,9 @@ class StreamServer {
   // `error` when it cannot.
   using LiveStarter =
       std::function<std::shared_ptr<Run>(const std::string& name, int& status, std::string& error)>;
+  // The starter of `flexmbd serve`: the model from `store` (400 for an invalid name, 404 for
+  // none, 400 with its first problem when invalid), queued on `runs` (429/503 when refused).
+  static LiveStarter storedModels(const ModelStore& store, RunManager& runs);
 
   StreamServer(const StreamOptions& options, RunManager& runs, LiveStarter live);
   ~StreamServer();

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "model_store.h"
 #include "rest.h"
 #include "stream.h"
 
@@ -27,6 +28,7 @@ namespace flexmbd::server::testing {
 
 struct LiveServer {
   std::string dir;
+  std::unique_ptr<ModelStore> store;
   std::unique_ptr<RunManager> runs;
   std::unique_ptr<RestServer> rest;
   std::unique_ptr<StreamServer> stream;
@@ -43,21 +45,8 @@ struct LiveServer {
     o.web = dir + "/web";
     runs = std::make_unique<RunManager>(o.runs);
     so.port = 0;
-    stream = std::make_unique<StreamServer>(so, *runs, [this](const std::string& name, int& status,
-                                                              std::string& error) {
-      std::ifstream in(this->dir + "/models/" + name + ".json");
-      if (!in) {
-        status = 404;
-        error = "no model '" + name + "'";
-        return std::shared_ptr<Run>();
-      }
-      std::stringstream text;
-      text << in.rdbuf();
-      std::vector<spec::Issue> issues;
-      auto run = runs->prepare(text.str(), this->dir + "/models", name, issues, true);
-      if (run) runs->enqueue({run});
-      return run;
-    });
+    store = std::make_unique<ModelStore>(o.models);
+    stream = std::make_unique<StreamServer>(so, *runs, StreamServer::storedModels(*store, *runs));
     ws_port = stream->bind();
     o.ws_port = ws_port;
     rest = std::make_unique<RestServer>(o, *runs);

@@ -22,7 +22,7 @@ const app = {
   paused: false,
   speed: '1',
   ws: null,
-  stats: { framesReceived: 0, dropped: 0, renders: 0, fps: 0, frameRate: 0, messages: [] },
+  stats: { framesReceived: 0, dropped: 0, fps: 0, frameRate: 0 },  // renders: viewer.renders
   plots: [],            // {column, chart, el}
   history: {},          // model -> [{run, label, result}] (earlier runs, for comparison)
   result: null,         // the current run's result columns
@@ -220,7 +220,6 @@ function openStream() {
 }
 
 function onText(m) {
-  app.stats.messages.push(m.type);
   if (m.type === 'scene') {
     app.scene = m;
     viewer.setScene(m);
@@ -459,7 +458,6 @@ function loop() {
     fpsCount = 0;
     fpsSince = now;
   }
-  app.stats.renders = viewer.renders;
   requestAnimationFrame(loop);
 }
 

@@ -61,7 +61,9 @@ class Tube {
       if (ups) U.set(ups[3 * i], ups[3 * i + 1], ups[3 * i + 2]);
       else U.copy(fallbackUp);
       N.copy(U).addScaledVector(T, -U.dot(T));
-      if (N.lengthSq() < 1e-12) N.set(T.y, -T.x, 0).lengthSq() < 1e-12 ? N.set(0, T.z, -T.y) : 0;
+      // "Up" along the tangent: any direction across it will do.
+      if (N.lengthSq() < 1e-12) N.set(T.y, -T.x, 0);
+      if (N.lengthSq() < 1e-12) N.set(0, T.z, -T.y);
       N.normalize();
       B.crossVectors(N, T).normalize();  // width direction (up x axis)
       P.set(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
@@ -325,7 +327,7 @@ export class Viewer {
       const target = d.tube ?? d.surface;
       if (ref) {
         const dist = distances(points, ref);
-        const max = Math.max(...dist, 1e-12);
+        const max = dist.reduce((m, x) => Math.max(m, x), 1e-12);  // no spread: long meshes
         target.colour(dist.map((x) => x / max), d.colour);
       } else target.colour(null, d.colour);
     }
