@@ -121,9 +121,9 @@ RunResult Simulation::runStatic(const RowCallback& onRow) {
 }
 
 // A fixed step against the stiffest mode at t = 0: beyond an explicit integrator's stability
-// limit (omega h about 1 for abm-pece's PECE, 2.8 for rk45 on the imaginary axis) the run will
-// diverge; an implicit integrator stays stable but damps the unresolved mode (omega h > 1).
-void Simulation::checkStep(double h, RunResult& r) {
+// limit (its traits: omega h on the imaginary axis) the run will diverge; an implicit
+// integrator stays stable but damps the unresolved mode (omega h > 1).
+void Simulation::checkStep(const IntegratorTraits& traits, double h, RunResult& r) {
   StiffestMode mode;
   try {
     mode = stiffestMode(*system_, state_, model_.solver.linear_solver);
@@ -131,10 +131,10 @@ void Simulation::checkStep(double h, RunResult& r) {
     return;  // the integrator reports a singular system itself
   }
   r.stiffest_hz = mode.omega / (2 * M_PI);
-  const std::string& name = model_.solver.integrator;
+  const std::string name = traits.name;
   const double wh = mode.omega * h;
-  const bool explicit_ = name == "abm-pece" || name == "rk45";
-  const double limit = name == "rk45" ? 2.8 : 1.0;
+  const bool explicit_ = !traits.implicit;
+  const double limit = traits.stability_limit;
   std::ostringstream msg;
   msg.precision(3);
   if (explicit_ && wh > limit) {
@@ -165,6 +165,7 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
     io.rtol = *so.rtol;
     io.atol = so.atol.value_or(0.0);
     io.initial_step = so.step;
+    io.time_span = so.t_end;
   }
   std::unique_ptr<Integrator> integrator = makeIntegrator(so.integrator, io);
   // An adaptive integrator (rtol given, and the integrator supports it) is called once per
@@ -201,7 +202,7 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
         consistentInitialConditions(*system_, state_, so.linear_solver);
     if (!ic.removed_rows.empty())
       r.warnings.push_back("redundant constraint equations turned off: " + ic.removed_rows);
-    if (!adaptive) checkStep(h, r);
+    if (!adaptive) checkStep(integrator->traits(), h, r);
     integrator->initialize(*system_, state_);
   } catch (const std::exception& e) {
     r.status = "failed";

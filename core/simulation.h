@@ -60,7 +60,7 @@ class Simulation {
   RunResult runDynamic(const RowCallback& onRow, const ProgressCallback& progress,
                        const std::atomic<bool>* cancel);
   // Warns when the fixed step h is too large for the stiffest mode at the initial state.
-  void checkStep(double h, RunResult& r);
+  void checkStep(const IntegratorTraits& traits, double h, RunResult& r);
   // Reason the state looks diverged, or "" (non-finite, constraint drift, energy blow-up).
   std::string divergence(double energy) const;
 

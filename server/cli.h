@@ -20,7 +20,7 @@ std::pair<std::string, std::string> setOption(const std::string& kv);
 int run(const std::vector<std::string>& args);
 int check(const std::vector<std::string>& args);
 int modes(const std::vector<std::string>& args);
-// flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H,...] [--rtols R,...]
+// flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H,...|none] [--rtols R,...]
 //   [--formulation BODY=F,...]... [--sensors S,...] [--tolerance TOL] [--reference FILE.csv]
 //   [--reference-integrator NAME] [--reference-step H] [--reference-rtol R] [--plan PLAN.json]
 //   [--set PATH=VALUE]... [--t-end T] [--repeat N] [--out TABLE.csv] [--json FILE] [--svg FILE]

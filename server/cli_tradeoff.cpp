@@ -64,7 +64,10 @@ int tradeoff(const std::vector<std::string>& args) {
     else if (a == "--plan") plan_file = value(i);
     else if (a == "--quiet") quiet = true;
     else if (a == "--integrators") plan.integrators = splitList(value(i));
-    else if (a == "--steps") plan.steps = numbers(a, value(i));
+    else if (a == "--steps" && i + 1 < args.size() && args[i + 1] == "none") {
+      plan.fixed_steps = false;
+      ++i;
+    } else if (a == "--steps") plan.steps = numbers(a, value(i));
     else if (a == "--rtols") plan.rtols = numbers(a, value(i));
     else if (a == "--sensors") plan.sensors = splitList(value(i));
     else if (a == "--tolerance") plan.tolerance = numbers(a, value(i)).front();

@@ -23,7 +23,7 @@ void usage() {
                "              [--integrator NAME] [--step H] [--rtol R] [--quiet]\n"
                "  flexmbd check MODEL.json\n"
                "  flexmbd modes MODEL.json BODY\n"
-               "  flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H1,H2] [--rtols R1,R2]\n"
+               "  flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H1,H2|none] [--rtols R1,R2]\n"
                "                   [--formulation BODY=rigid,modal:4,ancf-beam:8]... [--sensors S1,S2]\n"
                "                   [--tolerance TOL] [--reference FILE.csv | --reference-integrator NAME\n"
                "                   --reference-step H | --reference-rtol R] [--plan PLAN.json]\n"

@@ -205,9 +205,8 @@ bool sameTimes(const Series& a, const Series& b) {
 }
 
 bool isAdaptive(const std::string& integrator) {
-  IntegratorOptions o;
-  o.rtol = 1e-6;
-  return makeIntegrator(integrator, o)->adaptive();
+  const IntegratorTraits* t = integratorTraits(integrator);
+  return t && t->estimates_error;
 }
 
 }  // namespace
@@ -417,8 +416,10 @@ std::shared_ptr<PreparedTradeoff> prepareTradeoff(const std::string& model_text,
     }
   }
   std::vector<double> steps = plan.steps;
-  if (steps.empty())
+  if (steps.empty() && plan.fixed_steps)
     for (double f : {4.0, 2.0, 1.0, 0.5}) steps.push_back(f * model.solver.step);
+  if (!plan.fixed_steps && plan.rtols.empty())
+    issues.push_back({"plan.steps", "no fixed steps and no rtols: nothing to run"});
   p->sensors = plan.sensors.empty() ? positionSensors(text) : plan.sensors;
   if (p->sensors.empty())
     issues.push_back({"plan.sensors", "the model has no position sensor: name the sensors to compare"});
@@ -505,7 +506,8 @@ bool executeTradeoff(const PreparedTradeoff& p, TradeoffReport& report,
     // every formulation, so that its Richardson extrapolation below is sound.
     ref.integrator = plan.reference_integrator.empty() ? "generalized-alpha" : plan.reference_integrator;
     ref.step = plan.reference_step > 0 ? plan.reference_step
-                                       : *std::min_element(steps.begin(), steps.end()) / 4;
+               : steps.empty()           ? base["solver"].value("step", 1e-3) / 4
+                                         : *std::min_element(steps.begin(), steps.end()) / 4;
     ref.rtol = plan.reference_rtol;
     // The reference samples 8 times as often as the runs: where a run's samples fall between
     // the reference's (a step that does not divide the output step), the cubic interpolation
@@ -536,7 +538,7 @@ bool executeTradeoff(const PreparedTradeoff& p, TradeoffReport& report,
     check.text = variant(ref_base, check, found);
     Outcome coarse;
     // 2^p of the reference integrator's order p.
-    const double order = ref.integrator == "abm-pece" ? 16 : ref.integrator == "rk45" ? 32 : 4;
+    const double order = std::ldexp(1.0, integratorTraits(ref.integrator)->order);
     for (int halvings = 0;; ++halvings) {
       if (halvings == 0) {
         if (progress) progress(done, total, "reference check: " + describeSolver(rowOf(check)));
@@ -662,7 +664,7 @@ std::string tradeoffCsv(const TradeoffReport& r) {
       if (std::find(bodies.begin(), bodies.end(), b) == bodies.end()) bodies.push_back(b);
   for (const auto& b : bodies) out += "formulation." + b + ",";
   out += "integrator,step,rtol,status,cpu_s,coordinates,steps,rejected,newton_iterations,"
-         "factorizations,error_rel,error_rms_rel";
+         "factorizations,error_rel,error_rms_rel,error_per_rtol";
   for (const auto& s : r.sensors) out += "," + s + ".max_abs," + s + ".rms_abs," + s + ".max_rel";
   out += ",energy_drift,energy_drift_rel,constraint_drift,within_tolerance,error\n";
   for (const auto& row : r.rows) {
@@ -677,7 +679,7 @@ std::string tradeoffCsv(const TradeoffReport& r) {
            std::to_string(row.stats.steps) + "," + std::to_string(row.stats.rejected) + "," +
            std::to_string(row.stats.newton_iterations) + "," +
            std::to_string(row.stats.factorizations) + "," + num(row.error_rel) + "," +
-           num(row.error_rms_rel);
+           num(row.error_rms_rel) + "," + (row.rtol ? num(row.error_rel / *row.rtol) : "");
     for (const auto& s : r.sensors) {
       const SensorError* e = nullptr;
       for (const auto& x : row.errors)
@@ -719,6 +721,8 @@ nlohmann::ordered_json tradeoffJson(const TradeoffReport& r) {
                     {"factorizations", row.stats.factorizations},
                     {"error_rel", number(row.error_rel)},
                     {"error_rms_rel", number(row.error_rms_rel)},
+                    // Tolerance proportionality: the error over rtol (adaptive rows).
+                    {"error_per_rtol", row.rtol ? number(row.error_rel / *row.rtol) : ojson(nullptr)},
                     {"sensors", errs},
                     {"energy_drift", number(row.energy_drift)},
                     {"energy_drift_rel", number(row.energy_drift_rel)},

@@ -24,6 +24,7 @@ namespace flexmbd::server {
 struct TradeoffPlan {
   std::vector<std::string> integrators;  // empty: every registered integrator
   std::vector<double> steps;             // fixed steps (s); empty: the model's step x 4, 2, 1, 1/2
+  bool fixed_steps = true;               // false: no fixed-step runs (only the rtols)
   std::vector<double> rtols;             // adaptive runs, for integrators that adapt
   // Per beam or plate: the formulations to try, as formulation objects in JSON text
   // ({"type":"modal","modes":4}); the cartesian product over the bodies is run. A body not

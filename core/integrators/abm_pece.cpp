@@ -49,13 +49,14 @@ void AbmPece::initialize(Dae& dae, const State& s) {
 
   // Adaptive mode: every work array at its final size; atol per component of (q, v).
   phi_ = phis_ = Eigen::MatrixXd::Zero(2 * n, kCols);
-  y_ = yp_ = fp_ = fpred_ = d_ = w_ = tmp_ = Eigen::VectorXd::Zero(2 * n);
-  atol_.resize(2 * n);
-  const Eigen::VectorXd& scale = dae.coordinateScale();
-  for (int i = 0; i < n; ++i)
-    atol_[i] = atol_[n + i] = options_.atol > 0 ? options_.atol : options_.rtol * scale[i];
+  y_ = yp_ = fp_ = fpred_ = d_ = tmp_ = Eigen::VectorXd::Zero(2 * n);
+  // The norm's weights for (q, v): each velocity against its coordinate's atol per second.
+  Eigen::VectorXd scale2(2 * n);
+  scale2 << dae.coordinateScale(), dae.coordinateScale();
+  norm_.initialize(scale2, options_);
   order_counts_.fill(0);
   h_next_ = options_.initial_step;
+  stepper_.initialize(s, options_.initial_step);
   restartAdaptive(s);
 }
 
@@ -172,16 +173,9 @@ void AbmPece::coefficients(double hs) {
   }
 }
 
-// Weights atol + rtol |y_n| of the error norm: from the start of the step only, so that a
-// wild prediction cannot widen its own tolerance.
-void AbmPece::computeWeights() { w_ = atol_ + options_.rtol * y_.cwiseAbs(); }
-
-// RMS of x / w over the 2n components of (q, v).
-double AbmPece::norm(const Eigen::VectorXd& x) const {
-  double sum = 0.0;
-  for (long i = 0; i < x.size(); ++i) sum += (x[i] / w_[i]) * (x[i] / w_[i]);
-  return std::sqrt(sum / static_cast<double>(std::max(x.size(), 1L)));
-}
+// The shared error norm over the 2n components of (q, v), weighted from the start of the step
+// only, so that a wild prediction cannot widen its own tolerance.
+double AbmPece::norm(const Eigen::VectorXd& x) const { return norm_(x, y_, y_); }
 
 // Constant-step error of order j from phi_{j+1}(n+1): hs sigma_{j+1} |gamma*_j| |phi_{j+1}|.
 double AbmPece::orderError(int j, double hs, const Eigen::VectorXd& phi_next) const {
@@ -214,7 +208,6 @@ AbmPece::Estimates AbmPece::predictAndEstimate(Dae& dae, const State& s, double 
   fp_.tail(n) = ap_;
   d_ = fp_ - fpred_;
   if (!d_.allFinite()) return e;
-  computeWeights();
   // Local error of the order-k formula (the order-k and order-(k+1) correctors differ by
   // hs (g_k - g_{k+1}) d), and the constant-step errors at order k and at the next two
   // lower levels j, from phi_{j+1}(n+1) = d + sum_{i=j+1..k} phi*_i.
@@ -302,17 +295,13 @@ void AbmPece::updateHistory(const State& s, const Estimates& e, double hs) {
   h_next_ = r * hs;
 }
 
-// A tolerance the arithmetic cannot meet: round-off of y alone above half of it (S&G's test).
-void AbmPece::checkTolerance(const State& s, double t) const {
-  double sum = 0.0;
+// A tolerance the arithmetic cannot meet: round-off of y alone above half of it (S&G's test,
+// in the shared norm).
+void AbmPece::checkTolerance(const State& s, double t) {
   const long n = s.q.size();
-  for (long i = 0; i < n; ++i) {
-    const double wq = atol_[i] + options_.rtol * std::abs(s.q[i]);
-    const double wv = atol_[n + i] + options_.rtol * std::abs(s.v[i]);
-    sum += (s.q[i] / wq) * (s.q[i] / wq) + (s.v[i] / wv) * (s.v[i] / wv);
-  }
-  const double rms = std::sqrt(sum / (2.0 * static_cast<double>(std::max(n, 1L))));
-  if (2 * kUnitRoundoff * rms > 0.5) {
+  y_.head(n) = s.q;
+  y_.tail(n) = s.v;
+  if (2 * kUnitRoundoff * norm(y_) > 0.5) {
     std::ostringstream msg;
     msg << "abm-pece at t = " << t << " s: rtol = " << options_.rtol
         << " is below what double precision resolves for this state; raise rtol (or atol)";
@@ -321,57 +310,39 @@ void AbmPece::checkTolerance(const State& s, double t) const {
 }
 
 void AbmPece::stepAdaptive(Dae& dae, State& s, double h) {
-  const double t1 = s.t + h;
-  const double floor = 1e-12 * std::max(std::abs(t1), h);
   if (s.q != qn_ || s.v != vn_) restartAdaptive(s);  // changed from outside: start again
-  if (!(h_next_ > 0)) h_next_ = h;
   checkTolerance(s, s.t);
-  double t = s.t;
-  while (t1 - t > floor) {
-    // Equal sub-steps of at most h_next_ to t1; the last lands on t1.
-    const double rem = t1 - t;
-    const double parts = std::max(1.0, std::ceil(rem / h_next_ - 1e-6));
-    const bool last = parts <= 1.0;
-    const double hs = last ? rem : rem / parts;
-    const double tn = last ? t1 : t + hs;
-    const Estimates e = predictAndEstimate(dae, s, tn, hs);
-    if (!(e.err <= 1.0)) {
-      reject(e, hs, t, floor);
-      continue;
-    }
-    failures_ = 0;
-    correctAndProject(dae, s, tn, hs);
-    ++order_counts_[order()];
-    updateHistory(s, e, hs);
-    ++stats_.steps;
-    t = tn;
-  }
-  s.t = t1;
+  stepper_.advance(*this, dae, s, h, stats_, kTraits.name);
   qn_ = s.q;
   vn_ = s.v;
 }
 
+double AbmPece::attemptSubStep(Dae& dae, State& s, double hs, double t1) {
+  est_ = predictAndEstimate(dae, s, t1, hs);
+  if (est_.err <= 1.0) {
+    failures_ = 0;
+    correctAndProject(dae, s, t1, hs);
+  }
+  return est_.err;
+}
+
+double AbmPece::acceptSubStep(const State& s, double hs, double) {
+  ++order_counts_[order()];
+  updateHistory(s, est_, hs);
+  return h_next_;
+}
+
 // A rejected sub-step: retry shorter (at most half), a level lower when lower levels did
-// better, at order 1 from the third failure in a row; fail below the minimum sub-step.
-void AbmPece::reject(const Estimates& e, double hs, double t, double floor) {
-  ++stats_.rejected;
+// better, at order 1 from the third failure in a row.
+double AbmPece::rejectSubStep(double hs, double err) {
   ++failures_;
   phase1_ = false;
-  const bool nonfinite = !std::isfinite(e.err);
   const int k = order();
-  if (lowerOrder(e)) --level_;
+  if (lowerOrder(est_)) --level_;
   if (failures_ >= 3) level_ = 0;
-  h_next_ = hs * (nonfinite ? 0.1 : std::clamp(0.9 * std::pow(e.err, -1.0 / (k + 1)), 0.1, 0.5));
-  if (h_next_ >= floor) return;
-  std::ostringstream msg;
-  msg << std::setprecision(12) << "abm-pece step from t = " << t << " s: ";
-  if (nonfinite)
-    msg << "non-finite accelerations even for a sub-step of " << hs
-        << " s (the model is unstable or singular there)";
-  else
-    msg << "the error estimate asks for a sub-step below " << floor
-        << " s (stiff, discontinuous or singular; try a looser rtol, hht or generalized-alpha)";
-  throw StepFailure(msg.str());
+  h_next_ = hs * (std::isfinite(err) ? std::clamp(0.9 * std::pow(err, -1.0 / (k + 1)), 0.1, 0.5)
+                                     : 0.1);
+  return h_next_;
 }
 
 }  // namespace flexmbd

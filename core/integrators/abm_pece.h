@@ -15,8 +15,8 @@
 //     blew up at rtol 1e-4 with k <= 5). Order 1 (Heun, also without) only starts.
 //     Local error estimate: the difference between the order k and order k + 1 correctors,
 //     hs |g_k - g_k+1| |d|, d = f(y_p) - (predicted y_dot) = phi_k+1 of the prediction;
-//     weighted per component by atol + rtol |y_n| (atol defaults to rtol times the coordinate
-//     scale), RMS over q and v as in rk45. A sub-step is accepted when the estimate is <= 1.
+//     in the shared error norm over q and v (step_control.h), weighted from the step's start.
+//     A sub-step is accepted when the estimate is <= 1.
 //     Order control: constant-step errors hs sigma_j+1 |gamma*_j| |phi_j+1| (S&G's ERK) at
 //     this level and the neighbouring ones; down a level when the lower ones would have done no
 //     worse (S&G), else to the level whose error allows the longest next step. Start: order
@@ -25,12 +25,11 @@
 //     Step control: double when the error at the chosen order is below 0.5 / 2^(k+1), keep
 //     when below 0.5, else shrink by (0.5 / err)^(1/(k+1)) in [0.5, 0.9]; a rejected sub-step
 //     (counted) shrinks by 0.9 err^(-1/(k+1)) in [0.1, 0.5], at order 1 from the third
-//     failure in a row. A call of h is covered by equal sub-steps h / ceil(h / step) (the last
-//     lands exactly on t + h), so a fixed output step keeps the sub-step constant across
-//     calls. Step and history carry over between calls (a state changed from outside between
-//     calls restarts at order 1).
-//     A sub-step below 1e-12 of the run's time scale, a tolerance below double precision, or
-//     non-finite accelerations that no step reduction cures, fail the step.
+//     failure in a row. The shared stepper covers each call with equal sub-steps that land on
+//     its end. Step and history carry over between calls (a state changed from outside
+//     between calls restarts at order 1).
+//     A tolerance below double precision, and the stepper's smallest sub-step (non-finite
+//     accelerations that no step reduction cures among the reasons), fail the step.
 // Constraint stabilization (both modes): coordinate projection after every accepted step
 // (mass-orthogonal, on the KKT matrix already factored at the prediction). Chosen over
 // Baumgarte because it needs no tuning parameters, holds Phi and Phi_q v + Phi_t at the
@@ -42,17 +41,21 @@
 
 #include "integrators/accelerations.h"
 #include "integrators/integrator.h"
+#include "integrators/step_control.h"
 
 namespace flexmbd {
 
-class AbmPece final : public Integrator {
+class AbmPece final : public Integrator, private SubStepper {
  public:
+  // Fixed step: AB4-AM4, order 4; stable on the imaginary axis only for small omega h (the
+  // limit warned about is about 1).
+  static constexpr IntegratorTraits kTraits{"abm-pece", 4, false, 1.0, true};
   // Orders of the adaptive mode (levels), see above; S&G's DE/STEP uses 1..12.
   static constexpr std::array<int, 5> kOrders{1, 2, 3, 6, 7};
   static constexpr int kMaxOrder = 7;
 
   explicit AbmPece(const IntegratorOptions& o) : options_(o) {}
-  std::string name() const override { return "abm-pece"; }
+  const IntegratorTraits& traits() const override { return kTraits; }
   void initialize(Dae& dae, const State& s) override;
   void step(Dae& dae, State& s, double h) override;
   IntegratorStats stats() const override;
@@ -83,10 +86,16 @@ class AbmPece final : public Integrator {
   bool lowerOrder(const Estimates& e) const;
   void correctAndProject(Dae& dae, State& s, double t1, double hs);
   void updateHistory(const State& s, const Estimates& e, double hs);
-  void reject(const Estimates& e, double hs, double t, double floor);
-  void computeWeights();
   double norm(const Eigen::VectorXd& x) const;
-  void checkTolerance(const State& s, double t) const;
+  void checkTolerance(const State& s, double t);
+
+  // SubStepper (adaptive mode).
+  double attemptSubStep(Dae& dae, State& s, double hs, double t1) override;
+  double acceptSubStep(const State& s, double hs, double err) override;
+  double rejectSubStep(double hs, double err) override;
+  std::string failure() const override {
+    return "non-finite accelerations (the model is unstable or singular there)";
+  }
 
   IntegratorOptions options_;
   AccelerationSolver acc_;
@@ -109,7 +118,10 @@ class AbmPece final : public Integrator {
   Eigen::MatrixXd phis_;           // 2n x kCols: phi*_i = beta_i phi_i for the attempt
   std::array<double, kCols> psi_{};                  // psi_j(n) = t_n - t_{n-j}
   std::array<double, kCols> psin_{}, alpha_{}, beta_{}, sigma_{}, g_{};  // of the attempt
-  Eigen::VectorXd y_, yp_, fp_, fpred_, d_, w_, atol_, tmp_;  // 2n: y, prediction, weights
+  Eigen::VectorXd y_, yp_, fp_, fpred_, d_, tmp_;  // 2n: y, prediction, work
+  ErrorNorm norm_;                 // over (q, v)
+  AdaptiveStepper stepper_;
+  Estimates est_;                  // of the last attempt
   Eigen::VectorXd qn_, vn_;        // (q, v) left by the last call: detects outside changes
   std::array<long, kMaxOrder + 1> order_counts_{};
 };

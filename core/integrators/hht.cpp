@@ -21,81 +21,70 @@ Hht::Hht(const IntegratorOptions& o, Scheme scheme)
     : options_(o),
       scheme_(scheme),
       newton_matrix_(o.rtol > 0 ? NewtonMatrix::AcrossSteps : NewtonMatrix::WithinStep) {
-  const double alpha = options_.alpha;
   if (scheme_ == Scheme::Hht) {
-    beta_ = (1 - alpha) * (1 - alpha) / 4;
-    gamma_ = 0.5 - alpha;
+    alpha_m_ = 0.0;
+    alpha_f_ = -options_.alpha;
   } else {
+    const double alpha = options_.alpha;
     const double rho = options_.rho_infinity >= 0 ? options_.rho_infinity : (1 + alpha) / (1 - alpha);
     alpha_m_ = (2 * rho - 1) / (rho + 1);
     alpha_f_ = rho / (rho + 1);
-    gamma_ = 0.5 + alpha_f_ - alpha_m_;
-    beta_ = (gamma_ + 0.5) * (gamma_ + 0.5) / 4;
   }
-  // HHT weights the forces (1 + alpha) at t1 and -alpha at t0; generalized-alpha takes them at
-  // t1 only (alpha_ = 0) and its Newmark acceleration is x1 = x_c + kappa a1.
-  alpha_ = scheme_ == Scheme::Hht ? alpha : 0.0;
+  gamma_ = 0.5 + alpha_f_ - alpha_m_;
+  beta_ = (gamma_ + 0.5) * (gamma_ + 0.5) / 4;
   kappa_ = (1 - alpha_f_) / (1 - alpha_m_);
   error_constant_ = 1.0 / 12 + (gamma_ - 0.5) * (gamma_ - 0.5) / 4;
 }
 
 void Hht::initialize(Dae& dae, const State& s) {
   const int n = dae.numCoordinates(), m = dae.numConstraints();
-  x_ = s.a;  // generalized-alpha starts with x0 = a0
+  x_ = s.a;  // the run starts with x0 = a0
   x0_ = x1_ = xm_ = s.a;
   xc_ = Eigen::VectorXd::Zero(n);
   solver_ = makeKktSolver(options_.linear_solver);
   solver_->analyze(dae.kkt());
-  F0_ = Ma_ = CL_ = a_ = q_ = v_ = w_ = wv_ = da_ = Eigen::VectorXd::Zero(n);
+  Ma_ = CL_ = a_ = q_ = v_ = w_ = wv_ = da_ = e_ = q0_ = Eigen::VectorXd::Zero(n);
   lambda_ = dl_ = Eigen::VectorXd::Zero(m);
   rhs_ = Eigen::VectorXd::Zero(n + m);
   saved_ = s;
   h_prev_ = factored_h_ = 0.0;
-  h_next_ = options_.initial_step;
   stats_ = IntegratorStats{};
+  if (adaptive()) {
+    norm_.initialize(dae.coordinateScale(), options_);
+    stepper_.initialize(s, options_.initial_step);
+  }
 }
 
-void Hht::startHistory(const State& s) {
-  // The Newmark acceleration at the step start: HHT's a0, generalized-alpha's x0. It is kept
-  // as is when the step changes (see the header).
-  x0_ = scheme_ == Scheme::Hht ? s.a : x_;
-}
-
-void Hht::newtonWeights(const Dae& dae, const State& s) {
+void Hht::newtonWeights(const Dae& dae, const State& s, double h) {
   // Newton tolerance on the corrections of q (and, with a reused matrix, of v): tolerance
-  // (scale + |y|); adaptive: at most a tenth of the error weight atol + rtol |y|.
+  // (scale + |y|); adaptive: at most a tenth of the local error allowed in the step, the
+  // error weight times h / span (error per unit step), but not below what round-off resolves.
   const Eigen::VectorXd& scale = dae.coordinateScale();
   const bool adaptive = options_.rtol > 0;
+  const double share = adaptive ? 0.1 / norm_.perUnitStep(h, call_) : 0.0;
+  constexpr double kRoundoff = 16 * std::numeric_limits<double>::epsilon();
   for (long i = 0; i < s.q.size(); ++i) {
     double tq = options_.tolerance * (scale[i] + std::abs(s.q[i]));
     double tv = options_.tolerance * (scale[i] + std::abs(s.v[i]));
     if (adaptive) {
-      const double atol = options_.atol > 0 ? options_.atol : options_.rtol * scale[i];
-      tq = std::min(tq, 0.1 * (atol + options_.rtol * std::abs(s.q[i])));
-      tv = std::min(tv, 0.1 * (atol + options_.rtol * std::abs(s.v[i])));
+      tq = std::max(std::min(tq, share * norm_.weight(i, s.q[i])),
+                    kRoundoff * (scale[i] + std::abs(s.q[i])));
+      tv = std::max(std::min(tv, share * norm_.weight(i, s.v[i])),
+                    kRoundoff * (scale[i] + std::abs(s.v[i])));
     }
     w_[i] = 1.0 / tq;
     wv_[i] = 1.0 / tv;
   }
 }
 
-void Hht::prepare(Dae& dae, const State& s) {
-  startHistory(s);
-  // The part of x1 known at the step start: x1 = x_c + kappa a1 (HHT: x_c = 0).
-  if (scheme_ == Scheme::Hht) xc_.setZero();
-  else xc_ = (alpha_f_ * s.a - alpha_m_ * x0_) / (1 - alpha_m_);
-  // (Phi_q^T lambda - Q) at the start of the step (HHT only).
-  if (scheme_ == Scheme::Hht) {
-    dae.evaluate(s.t, s.q, s.v);
-    ++stats_.evaluations;
-    dae.constraintForces(s.lambda, F0_);
-    F0_ -= dae.Q();
-  } else {
-    F0_.setZero();
-  }
+void Hht::prepare(Dae& dae, const State& s, double h) {
+  // The pseudo-acceleration at the step start (kept as is when the step changes: see
+  // docs/design.md) and the part of x1 known there: x1 = x_c + kappa a1.
+  x0_ = x_;
+  xc_ = (alpha_f_ * s.a - alpha_m_ * x0_) / (1 - alpha_m_);
   a_ = s.a;
   lambda_ = s.lambda;
-  newtonWeights(dae, s);
+  newtonWeights(dae, s, h);
 }
 
 double Hht::residual(Dae& dae, const State& s, double h) {
@@ -106,7 +95,7 @@ double Hht::residual(Dae& dae, const State& s, double h) {
   ++stats_.evaluations;
   dae.massTimes(a_, Ma_);
   dae.constraintForces(lambda_, CL_);
-  rhs_.head(n) = -(Ma_ + (1 + alpha_) * (CL_ - dae.Q()) - alpha_ * F0_);
+  rhs_.head(n) = -(Ma_ + CL_ - dae.Q());
   rhs_.tail(m) = -dae.phi() / (beta_ * kappa_ * h * h);
   return rhs_.allFinite() ? rhs_.norm() : std::numeric_limits<double>::infinity();
 }
@@ -114,9 +103,8 @@ double Hht::residual(Dae& dae, const State& s, double h) {
 bool Hht::attempt(Dae& dae, State& s, double h) {
   const int n = dae.numCoordinates(), m = dae.numConstraints();
   const double bk = beta_ * kappa_;
-  const KktCoefficients c{1.0, (1 + alpha_) * bk * h * h, (1 + alpha_) * gamma_ * kappa_ * h,
-                          1 + alpha_};
-  prepare(dae, s);
+  const KktCoefficients c{1.0, bk * h * h, gamma_ * kappa_ * h, 1.0};
+  prepare(dae, s, h);
   double merit = std::numeric_limits<double>::infinity(), theta = 1.0;
   double last_err = std::numeric_limits<double>::infinity();
   // The factorization of an earlier step is reused when the policy allows it and h is the same
@@ -188,40 +176,40 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
   return false;
 }
 
-double Hht::errorNorm(const Dae& dae, const State& s, double h) const {
-  // RMS of e_i = C h^2 h a_dot_i against atol_i + rtol max(|q0_i|, |q1_i|), a_dot from the
-  // Newmark accelerations over the last two steps (x1 - x_-1) / (h + h_prev): the difference
-  // over one step, x1 - x0, also carries the alternating modes that the schemes damp only by
-  // rho per step (unresolved stiff modes, index-3 multipliers: excited by every change of step),
-  // which the two-step difference cancels. The run's first step uses x1 - x0.
-  const Eigen::VectorXd& scale = dae.coordinateScale();
-  const double rtol = options_.rtol, c = error_constant_ * h * h;
-  const bool two = h_prev_ > 0;
-  const double f = two ? h / (h + h_prev_) : 1.0;
-  const Eigen::VectorXd& xb = two ? xm_ : x0_;
-  const long n = s.q.size();
-  double sum = 0.0;
-  for (long i = 0; i < n; ++i) {
-    const double atol = options_.atol > 0 ? options_.atol : rtol * scale[i];
-    const double w = atol + rtol * std::max(std::abs(saved_.q[i]), std::abs(s.q[i]));
-    const double e = c * f * (x1_[i] - xb[i]) / w;
-    sum += e * e;
-  }
-  const double err = std::sqrt(sum / static_cast<double>(std::max(n, 1L)));
-  return std::isfinite(err) ? err : std::numeric_limits<double>::infinity();
-}
-
 void Hht::accept(double h) {
-  if (scheme_ == Scheme::GeneralizedAlpha) x_ = x1_;
+  x_ = x1_;
   xm_ = x0_;
   h_prev_ = h;
-  ++stats_.steps;
 }
 
 void Hht::step(Dae& dae, State& s, double h) {
-  if (adaptive()) stepAdaptive(dae, s, h);
-  else stepFixed(dae, s, h);
+  if (!adaptive()) return stepFixed(dae, s, h);
+  call_ = h;
+  stepper_.advance(*this, dae, s, h, stats_, traits().name);
 }
+
+double Hht::attemptSubStep(Dae& dae, State& s, double hs, double t1) {
+  q0_ = s.q;
+  if (!attempt(dae, s, hs)) return std::numeric_limits<double>::infinity();
+  s.t = t1;
+  // e_i = C h^2 h a_dot_i, a_dot from the pseudo-accelerations over the last two steps,
+  // (x1 - x_-1) / (h + h_prev): over one step, x1 - x0 also carries the alternating modes that
+  // the schemes damp only by rho per step (unresolved stiff modes, the index-3 multipliers'
+  // parasitic mode, excited by every change of step); the two-step difference cancels them.
+  // The run's first step uses x1 - x0. Error per unit step (step_control.h).
+  const bool two = h_prev_ > 0;
+  const double f = two ? hs / (hs + h_prev_) : 1.0;
+  e_ = (error_constant_ * hs * hs * f) * (x1_ - (two ? xm_ : x0_));
+  return norm_(e_, q0_, s.q) * norm_.perUnitStep(hs, call_);
+}
+
+double Hht::acceptSubStep(const State&, double hs, double err) {
+  accept(hs);
+  const double r = rule_.accepted(err);
+  return r == 1.0 ? 0.0 : hs * r;
+}
+
+double Hht::rejectSubStep(double hs, double err) { return hs * rule_.rejected(err); }
 
 void Hht::stepFixed(Dae& dae, State& s, double h) {
   // Try the step; on failure split it in halves, recursively, up to max_halvings levels
@@ -249,70 +237,19 @@ void Hht::stepFixed(Dae& dae, State& s, double h) {
     saved_ = s;
     if (attempt(dae, s, p.h)) {
       accept(p.h);
+      ++stats_.steps;
       continue;
     }
     s = saved_;
     ++stats_.rejected;
     if (p.level >= options_.max_halvings) {
       std::ostringstream msg;
-      msg << (scheme_ == Scheme::Hht ? "HHT" : "generalized-alpha") << " step from t = " << s.t
+      msg << traits().name << " step from t = " << s.t
           << " s failed with h = " << p.h << " s: " << reason();
       throw StepFailure(msg.str());
     }
     stack[top++] = {p.h / 2, p.level + 1};
     stack[top++] = {p.h / 2, p.level + 1};
-  }
-}
-
-void Hht::stepAdaptive(Dae& dae, State& s, double h) {
-  const double t_end = s.t + h;
-  const double floor = 1e-12 * std::max(std::abs(t_end), h);
-  if (h_next_ <= 0) h_next_ = h;
-  // The interval left is split into k equal sub-steps hs <= h_next_, planned again whenever
-  // h_next_ changes; the last one ends exactly at t_end.
-  double t_plan = s.t, hs = h;
-  long k = 1, done = 0;
-  bool plan = true;
-  for (;;) {
-    if (plan) {
-      t_plan = s.t;
-      const double rest = t_end - s.t;
-      k = std::max(1L, static_cast<long>(std::ceil(rest / h_next_ * (1 - 1e-12))));
-      hs = rest / static_cast<double>(k);
-      done = 0;
-      plan = false;
-    }
-    saved_ = s;
-    const bool converged = attempt(dae, s, hs);
-    const double err = converged ? errorNorm(dae, s, hs) : std::numeric_limits<double>::infinity();
-    if (!(err <= 1.0)) {
-      // Rejected: smaller from the error (order 3 in h), or half on a Newton failure.
-      s = saved_;
-      ++stats_.rejected;
-      h_next_ = hs * (converged ? std::clamp(0.9 * std::pow(err, -1.0 / 3), 0.2, 0.9) : 0.5);
-      if (h_next_ < floor) {
-        std::ostringstream msg;
-        msg << name() << " step from t = " << s.t << " s: the sub-step fell below " << floor
-            << " s (last tried " << hs << " s: ";
-        if (converged) msg << "local error " << err << " times the tolerance";
-        else msg << reason();
-        msg << "): the tolerance cannot be met (a prescribed motion that jumps, or rtol near "
-               "round-off)";
-        throw StepFailure(msg.str());
-      }
-      plan = true;
-      continue;
-    }
-    accept(hs);
-    ++done;
-    s.t = done == k ? t_end : t_plan + static_cast<double>(done) * hs;
-    // Next sub-step: grow at most 2x, shrink at most 5x, hold for a gain below 1.2.
-    const double ratio = err > 0 ? std::clamp(0.9 * std::pow(err, -1.0 / 3), 0.2, 2.0) : 2.0;
-    if (ratio < 1.0 || ratio >= 1.2) {
-      h_next_ = hs * ratio;
-      plan = true;
-    }
-    if (done == k) return;
   }
 }
 

@@ -20,8 +20,21 @@ struct IntegratorOptions {
   double tolerance = 1e-8;      // Newton: correction of q_i relative to (scale_i + |q_i|)
   std::string linear_solver = "klu";
   int max_halvings = 6;         // step halvings before a step is declared failed
-  double rtol = 0.0, atol = 0.0;  // adaptive integrators (rk45): local error tolerances; 0 = fixed step
+  double rtol = 0.0, atol = 0.0;  // adaptive: error tolerances (integrators/step_control.h); 0 = fixed step
   double initial_step = 0.0;    // adaptive: the first sub-step (s)
+  double time_span = 0.0;       // adaptive: the run's length (s), the unit of error per unit step
+                                // (step_control.h); 0: each call's interval
+};
+
+// What an integrator is, for those who choose its steps, warn about them or extrapolate its
+// results (instead of tests on its name).
+struct IntegratorTraits {
+  const char* name;
+  int order;                // global order of accuracy at a fixed step (positions)
+  bool implicit;            // Newton on the index-3 DAE: stable at any step
+  double stability_limit;   // explicit: largest omega h that keeps undamped modes bounded
+                            // (about; 0 for implicit integrators)
+  bool estimates_error;     // adaptive with rtol (an error estimate of its own)
 };
 
 struct IntegratorStats {
@@ -40,7 +53,8 @@ struct StepFailure : std::runtime_error {
 class Integrator {
  public:
   virtual ~Integrator() = default;
-  virtual std::string name() const = 0;
+  virtual std::string name() const { return traits().name; }
+  virtual const IntegratorTraits& traits() const = 0;
   // Called once with a consistent state (q, v, a, lambda at t0).
   virtual void initialize(Dae& dae, const State& s) = 0;
   // Advances s by h (s). Throws StepFailure.
@@ -54,7 +68,9 @@ class Integrator {
 
 // Throws std::invalid_argument for an unknown name (message lists the known ones).
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const IntegratorOptions& o);
-// Names of the registered integrators.
+// Names of the registered integrators, comma separated.
 const char* integratorNames();
+// The traits of a registered integrator; nullptr for an unknown name.
+const IntegratorTraits* integratorTraits(const std::string& name);
 
 }  // namespace flexmbd

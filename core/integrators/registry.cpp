@@ -1,4 +1,5 @@
 #include <stdexcept>
+#include <string>
 
 #include "integrators/abm_pece.h"
 #include "integrators/hht.h"
@@ -6,13 +7,49 @@
 
 namespace flexmbd {
 
-const char* integratorNames() { return "abm-pece, rk45, hht, generalized-alpha"; }
+namespace {
+
+// The one list of integrators: traits and a factory each.
+struct Entry {
+  const IntegratorTraits* traits;
+  std::unique_ptr<Integrator> (*make)(const IntegratorOptions&);
+};
+
+const Entry kIntegrators[] = {
+    {&AbmPece::kTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
+       return std::make_unique<AbmPece>(o);
+     }},
+    {&Rk45::kTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
+       return std::make_unique<Rk45>(o);
+     }},
+    {&Hht::kHhtTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
+       return std::make_unique<Hht>(o, Hht::Scheme::Hht);
+     }},
+    {&Hht::kGeneralizedAlphaTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
+       return std::make_unique<Hht>(o, Hht::Scheme::GeneralizedAlpha);
+     }},
+};
+
+}  // namespace
+
+const char* integratorNames() {
+  static const std::string names = [] {
+    std::string s;
+    for (const Entry& e : kIntegrators) s += (s.empty() ? "" : ", ") + std::string(e.traits->name);
+    return s;
+  }();
+  return names.c_str();
+}
+
+const IntegratorTraits* integratorTraits(const std::string& name) {
+  for (const Entry& e : kIntegrators)
+    if (name == e.traits->name) return e.traits;
+  return nullptr;
+}
 
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const IntegratorOptions& o) {
-  if (name == "abm-pece") return std::make_unique<AbmPece>(o);
-  if (name == "rk45") return std::make_unique<Rk45>(o);
-  if (name == "hht") return std::make_unique<Hht>(o);
-  if (name == "generalized-alpha") return std::make_unique<Hht>(o, Hht::Scheme::GeneralizedAlpha);
+  for (const Entry& e : kIntegrators)
+    if (name == e.traits->name) return e.make(o);
   throw std::invalid_argument("integrator '" + name + "' is not available (available: " +
                               std::string(integratorNames()) + ")");
 }

@@ -24,13 +24,16 @@ constexpr double kE[7] = {71.0 / 57600,      0.0,          -71.0 / 16695, 71.0 /
 
 }  // namespace
 
-void Rk45::initialize(Dae& dae, const State&) {
+void Rk45::initialize(Dae& dae, const State& s) {
   acc_.initialize(dae, options_.linear_solver);
   const int n = dae.numCoordinates();
   for (int k = 0; k < 7; ++k) kq_[k] = kv_[k] = Eigen::VectorXd::Zero(n);
   qs_ = vs_ = as_ = q5_ = v5_ = eq_ = ev_ = Eigen::VectorXd::Zero(n);
   ls_ = Eigen::VectorXd::Zero(dae.numConstraints());
-  h_next_ = options_.initial_step;
+  if (adaptive()) {
+    norm_.initialize(dae.coordinateScale(), options_);
+    stepper_.initialize(s, options_.initial_step);
+  }
 }
 
 double Rk45::attempt(Dae& dae, const State& s, double hs) {
@@ -59,56 +62,36 @@ double Rk45::attempt(Dae& dae, const State& s, double hs) {
     eq_ += hs * kE[k] * kq_[k];
     ev_ += hs * kE[k] * kv_[k];
   }
-  // RMS of the error over q and v, each component against atol + rtol max(|y0|, |y1|); atol
-  // defaults to rtol times the coordinate scale (m or 1), velocities per second of the step.
-  const Eigen::VectorXd& scale = dae.coordinateScale();
-  const double rtol = options_.rtol;
-  double sum = 0.0;
-  const long n = s.q.size();
-  for (long i = 0; i < n; ++i) {
-    const double atol = options_.atol > 0 ? options_.atol : rtol * scale[i];
-    const double wq = atol + rtol * std::max(std::abs(s.q[i]), std::abs(q5_[i]));
-    const double wv = atol + rtol * std::max(std::abs(s.v[i]), std::abs(v5_[i]));
-    sum += (eq_[i] / wq) * (eq_[i] / wq) + (ev_[i] / wv) * (ev_[i] / wv);
-  }
-  const double err = std::sqrt(sum / (2.0 * static_cast<double>(std::max(n, 1L))));
-  return std::isfinite(err) ? err : std::numeric_limits<double>::infinity();
+  // The larger of the position and the velocity errors (step_control.h's norm; velocities
+  // against the same atol per second).
+  return std::max(norm_(eq_, s.q, q5_), norm_(ev_, s.v, v5_));
+}
+
+void Rk45::finish(Dae& dae, State& s, double t1) {
+  s.q = q5_;
+  s.v = v5_;
+  s.t = t1;
+  acc_.project(dae, s.t, s.q, s.v, options_.tolerance, false);
+  acc_.solveFactored(dae, s.a, s.lambda);
+  if (!s.q.allFinite() || !s.v.allFinite() || !s.a.allFinite())
+    throw StepFailure("non-finite state (the step is too large or the model is unstable)");
+}
+
+double Rk45::attemptSubStep(Dae& dae, State& s, double hs, double t1) {
+  const double err = attempt(dae, s, hs);
+  if (err <= 1.0) finish(dae, s, t1);
+  return err;
+}
+
+double Rk45::acceptSubStep(const State&, double hs, double err) {
+  return hs * rule_.accepted(err);
 }
 
 void Rk45::step(Dae& dae, State& s, double h) {
-  const double t1 = s.t + h;
-  const bool adaptive = options_.rtol > 0;
-  double hs = adaptive ? std::min(h_next_ > 0 ? h_next_ : h, h) : h;
-  const double floor = 1e-12 * std::max(std::abs(t1), h);
-  while (t1 - s.t > floor) {
-    hs = std::min(hs, t1 - s.t);
-    const double err = attempt(dae, s, hs);
-    if (adaptive && err > 1.0) {
-      ++stats_.rejected;
-      hs *= std::clamp(0.9 * std::pow(err, -0.2), 0.1, 0.9);
-      if (hs < floor) {
-        std::ostringstream msg;
-        msg << "rk45 step from t = " << s.t << " s: the error estimate asks for a step below "
-            << floor << " s (stiff or discontinuous; try hht or generalized-alpha)";
-        throw StepFailure(msg.str());
-      }
-      continue;
-    }
-    s.q = q5_;
-    s.v = v5_;
-    s.t = std::abs(t1 - (s.t + hs)) <= floor ? t1 : s.t + hs;
-    acc_.project(dae, s.t, s.q, s.v, options_.tolerance, false);
-    acc_.solveFactored(dae, s.a, s.lambda);
-    if (!s.q.allFinite() || !s.v.allFinite() || !s.a.allFinite())
-      throw StepFailure("non-finite state (the step is too large or the model is unstable)");
-    ++stats_.steps;
-    if (adaptive) {
-      // Next sub-step from the error (order 5 controller, growth at most 5x).
-      const double grow = err > 0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
-      h_next_ = hs * grow;
-      hs = h_next_;
-    }
-  }
+  if (adaptive()) return stepper_.advance(*this, dae, s, h, stats_, kTraits.name);
+  attempt(dae, s, h);
+  finish(dae, s, s.t + h);
+  ++stats_.steps;
 }
 
 IntegratorStats Rk45::stats() const {

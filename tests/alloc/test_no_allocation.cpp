@@ -75,29 +75,40 @@ const char* kEverything = R"J({
               {"name": "m", "type": "modal_coordinates", "body": "flex"}]
 })J";
 
-class NoAllocation : public ::testing::TestWithParam<const char*> {};
+struct Case {
+  const char* integrator;
+  double rtol;  // 0: fixed step; else adaptive (sub-steps, error norm, the shared stepper)
+};
+
+class NoAllocation : public ::testing::TestWithParam<Case> {};
 
 TEST_P(NoAllocation, StepsDoNotAllocate) {
   auto sim = test::build(kEverything);
-  auto integrator = makeIntegrator(GetParam(), IntegratorOptions{});
+  IntegratorOptions o;
+  o.rtol = GetParam().rtol;
+  auto integrator = makeIntegrator(GetParam().integrator, o);
   State s;
   consistentInitialConditions(sim->system(), s, "klu");
   integrator->initialize(sim->system(), s);
-  // The explicit ABM needs a tiny step for the ANCF beam's and plate's thickness modes.
-  // Implicit integrators take the scene's step; the explicit ones a tiny stable one.
-  const std::string name = GetParam();
-  const double h = name == "hht" || name == "generalized-alpha" ? 1e-3 : 1e-9;
+  // Implicit integrators take the scene's step; the explicit ones a tiny stable one (the
+  // ANCF beam's and plate's thickness modes).
+  const double h = integrator->traits().implicit ? 1e-3 : 1e-9;
   for (int i = 0; i < 10; ++i) integrator->step(sim->system(), s, h);
   const long before = g_mallocs.load();
   for (int i = 0; i < 50; ++i) integrator->step(sim->system(), s, h);
-  EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 50 steps of " << GetParam();
+  EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 50 steps of " << GetParam().integrator
+                                          << " (rtol " << GetParam().rtol << ")";
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation, ::testing::Values("abm-pece", "rk45", "hht", "generalized-alpha"),
+INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation,
+                         ::testing::Values(Case{"abm-pece", 0}, Case{"rk45", 0}, Case{"hht", 0},
+                                           Case{"generalized-alpha", 0}, Case{"abm-pece", 1e-4},
+                                           Case{"rk45", 1e-4}, Case{"hht", 1e-4},
+                                           Case{"generalized-alpha", 1e-4}),
                          [](const auto& info) {
-                           std::string name = info.param;
+                           std::string name = info.param.integrator;
                            std::replace(name.begin(), name.end(), '-', '_');
-                           return name;
+                           return name + (info.param.rtol > 0 ? "_adaptive" : "");
                          });
 
 }  // namespace

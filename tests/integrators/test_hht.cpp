@@ -150,7 +150,7 @@ TEST_P(HhtSchemes, AdaptiveTakesFewerStepsThanAFixedStepOfEqualAccuracy) {
     return e;
   };
   const std::string common = R"("integrator": ")" + GetParam() + R"(", "t_end": 2, "output_step": 0.05)";
-  const Rows adaptive = run(oscillator(kKick, "{" + common + R"(, "step": 1e-4, "rtol": 1e-7})"));
+  const Rows adaptive = run(oscillator(kKick, "{" + common + R"(, "step": 1e-4, "rtol": 1e-4})"));
   const Rows fixed = run(oscillator(kKick, "{" + common + R"(, "step": 5e-4})"));
   ASSERT_EQ(adaptive.r.status, "ok") << adaptive.r.error;
   ASSERT_EQ(fixed.r.status, "ok") << fixed.r.error;
@@ -158,6 +158,9 @@ TEST_P(HhtSchemes, AdaptiveTakesFewerStepsThanAFixedStepOfEqualAccuracy) {
   EXPECT_LT(ea, 1.5 * ef);
   EXPECT_LT(ea, 1e-3);  // of the 3.2 cm amplitude
   EXPECT_LT(adaptive.r.stats.steps, fixed.r.stats.steps / 5);
+  std::cout << "  adaptive: " << adaptive.r.stats.steps << " steps (" << adaptive.r.stats.rejected
+            << " rejected), error " << ea << "; fixed: " << fixed.r.stats.steps << " steps, error "
+            << ef << "\n";
   // One row per output step, at the output times.
   ASSERT_EQ(adaptive.t.size(), 41u);
   EXPECT_DOUBLE_EQ(adaptive.t.back(), 2.0);
@@ -220,7 +223,7 @@ TEST(HhtAdaptive, FailsClearlyWhenTheToleranceCannotBeMet) {
     "sensors": [{"name": "p", "type": "position", "at": {"body": "c"}, "component": "x"}],
     "solver": {"integrator": "hht", "t_end": 0.1, "step": 1e-3, "rtol": 1e-6}})J");
   EXPECT_EQ(r.r.status, "failed");
-  EXPECT_NE(r.r.error.find("fell below"), std::string::npos) << r.r.error;
+  EXPECT_NE(r.r.error.find("sub-step below"), std::string::npos) << r.r.error;
   EXPECT_NE(r.r.error.find("cannot be met"), std::string::npos) << r.r.error;
   EXPECT_NEAR(r.r.t, 0.0123, 1e-3) << r.r.error;
 }
