@@ -91,14 +91,25 @@ TEST(AndrewsSqueezer, AndrewsSqueezerMatchesTheTestSetReference) {
 }
 
 TEST(AndrewsSqueezer, DefaultIntegratorAtTheRecommendedSettingIsWithin1e6) {
-  // enabled when HHT is second order (issue 13)
-  GTEST_SKIP() << "enabled when HHT is second order (issue 13)";
-  // Reference: the test set's solution at t = 0.03 s. hht, the format's default integrator, at
-  // the fixed step a second-order implicit integrator needs here: generalized-alpha (the same
-  // high-frequency damping, rho_infinity 0.818) measured 5.7e-7 rad at h = 5e-7 s (60,000
-  // steps, about 4 s) and 1.4e-5 rad at 2.5e-6 s; first-order hht measured 1.0e-2 rad there.
-  // The model file itself recommends rk45 (the mechanism is not stiff).
-  EXPECT_LT(andrewsError("hht", 5e-7), 1e-6);
+  // Reference: the test set's solution at t = 0.03 s. The format's default integrator
+  // (generalized-alpha) adaptive at rtol 1e-7, the setting docs/tradeoff.md recommends for
+  // this scene (its error is 0.3 to 2 times rtol times the excursion; beta sweeps 15.8 rad):
+  // measured 7.0e-7 rad in 37,207 sub-steps (2.6 s); rtol 1e-8: 1.3e-7 rad (116,629, 11 s).
+  const double err = andrewsErrorWith(
+      {{"solver", R"({"t_end": 0.03, "output_step": 1e-4, "step": 1e-6, "rtol": 1e-7})"}});
+  EXPECT_LT(err, 1e-6);
+}
+
+TEST(AndrewsSqueezer, HhtAndGeneralizedAlphaAreSecondOrderOnIt) {
+  // Reference: the test set's solution. Before the fix (issue 13) hht measured 4.2e-2 rad at
+  // h = 1e-5 and 1.0e-2 at 2.5e-6 (first order); now 2.7e-4 and 1.7e-5 (ratio 16.2, order
+  // 2.0); generalized-alpha 2.3e-4 and 1.4e-5 (order 2.0).
+  for (const char* integrator : {"hht", "generalized-alpha"}) {
+    const double e1 = andrewsError(integrator, 1e-5), e2 = andrewsError(integrator, 2.5e-6);
+    const double order = std::log(e1 / e2) / std::log(4.0);
+    EXPECT_GT(order, 1.8) << integrator << ": " << e1 << ", " << e2;
+    EXPECT_LT(e2, 3e-5) << integrator;
+  }
 }
 
 }  // namespace

@@ -28,7 +28,8 @@ std::vector<std::string> modelFiles() {
 class EveryModel : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryModel, RunsWithBothIntegratorsAndKeepsConstraints) {
-  // HHT at the model's own step for 0.3 s; the explicit ABM at a hundredth of it for 0.02 s
+  // HHT at the model's own step (and rtol) for 0.3 s, or the model's t_end if shorter; the
+  // explicit ABM at a hundredth of it for 0.02 s
   // (flexible scenes are stiff), except on fully parameterized ANCF beams and plates, whose
   // cross-section (thickness) modes would need h < 1e-9 s. ANCF cables: a thousandth for
   // 2 ms (AB4-AM4 has no stability on the imaginary axis: at a hundredth, omega h = 0.8 for
@@ -48,7 +49,8 @@ TEST_P(EveryModel, RunsWithBothIntegratorsAndKeepsConstraints) {
         {"solver.integrator", std::string("\"") + integrator + "\""}};
     if (!is_static) {
       const bool cable = text.find("\"ancf-cable\"") != std::string::npos;
-      sets.push_back({"solver.t_end", abm ? (cable ? "0.002" : "0.02") : "0.3"});
+      sets.push_back({"solver.t_end", abm ? (cable ? "0.002" : "0.02")
+                                          : io::formatNumber(std::min(0.3, m.solver.t_end))});
       if (abm) sets.push_back({"solver.step", io::formatNumber(m.solver.step / (cable ? 1000 : 100))});
     }
     ASSERT_TRUE(io::applyOverrides(json, sets).empty());

@@ -12,6 +12,11 @@ namespace {
 // Why the last attempt failed (static text: no allocation in a step).
 const char* const kNotConverged = "Newton iteration did not converge";
 
+// Newton's tolerance is never asked below this (relative to scale + |q|), and the error
+// estimate, which carries that iteration error, is held no tighter than a few times it.
+constexpr double kRoundoff = 16 * std::numeric_limits<double>::epsilon();
+constexpr double kErrorFloor = 4 * kRoundoff;
+
 // Two steps are the same (the same Newton matrix) to this relative tolerance.
 bool sameStep(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(a, b); }
 
@@ -62,7 +67,6 @@ void Hht::newtonWeights(const Dae& dae, const State& s, double h) {
   const Eigen::VectorXd& scale = dae.coordinateScale();
   const bool adaptive = options_.rtol > 0;
   const double share = adaptive ? 0.1 / norm_.perUnitStep(h, call_) : 0.0;
-  constexpr double kRoundoff = 16 * std::numeric_limits<double>::epsilon();
   for (long i = 0; i < s.q.size(); ++i) {
     double tq = options_.tolerance * (scale[i] + std::abs(s.q[i]));
     double tv = options_.tolerance * (scale[i] + std::abs(s.v[i]));
@@ -200,7 +204,7 @@ double Hht::attemptSubStep(Dae& dae, State& s, double hs, double t1) {
   const bool two = h_prev_ > 0;
   const double f = two ? hs / (hs + h_prev_) : 1.0;
   e_ = (error_constant_ * hs * hs * f) * (x1_ - (two ? xm_ : x0_));
-  return norm_(e_, q0_, s.q) * norm_.perUnitStep(hs, call_);
+  return norm_.perUnitStep(e_, q0_, s.q, hs, call_, kErrorFloor);
 }
 
 double Hht::acceptSubStep(const State&, double hs, double err) {

@@ -10,6 +10,7 @@ namespace flexmbd {
 void ErrorNorm::initialize(const Eigen::VectorXd& scale, const IntegratorOptions& o) {
   rtol_ = o.rtol;
   span_ = o.time_span;
+  scale_ = scale;
   atol_.resize(scale.size());
   for (long i = 0; i < scale.size(); ++i) atol_[i] = o.atol > 0 ? o.atol : o.rtol * scale[i];
 }
@@ -19,6 +20,19 @@ double ErrorNorm::operator()(const Eigen::VectorXd& e, const Eigen::VectorXd& y0
   double err = 0.0;
   for (long i = 0; i < e.size(); ++i) {
     const double w = atol_[i] + rtol_ * std::max(std::abs(y0[i]), std::abs(y1[i]));
+    err = std::max(err, std::abs(e[i]) / w);
+  }
+  return std::isfinite(err) && e.allFinite() ? err : std::numeric_limits<double>::infinity();
+}
+
+double ErrorNorm::perUnitStep(const Eigen::VectorXd& e, const Eigen::VectorXd& y0,
+                              const Eigen::VectorXd& y1, double hs, double call,
+                              double floor) const {
+  const double f = hs / (span_ > 0 ? span_ : call);
+  double err = 0.0;
+  for (long i = 0; i < e.size(); ++i) {
+    const double y = std::max(std::abs(y0[i]), std::abs(y1[i]));
+    const double w = std::max((atol_[i] + rtol_ * y) * f, floor * (scale_[i] + y));
     err = std::max(err, std::abs(e[i]) / w);
   }
   return std::isfinite(err) && e.allFinite() ? err : std::numeric_limits<double>::infinity();

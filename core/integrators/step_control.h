@@ -41,9 +41,15 @@ class ErrorNorm {
                     const Eigen::VectorXd& y1) const;
   // The factor span / h of error per unit step for a sub-step hs of a call of length h.
   double perUnitStep(double hs, double call) const { return (span_ > 0 ? span_ : call) / hs; }
+  // The norm per unit step: max_i |e_i| / max(w_i hs / span, floor (scale_i + |y_i|)), the
+  // weights w_i as above. The floor (relative, of the order of the round-off the step's
+  // arithmetic leaves in y) keeps a tolerance that asks for local errors below round-off from
+  // rejecting every step: the local errors are then held at the floor instead.
+  double perUnitStep(const Eigen::VectorXd& e, const Eigen::VectorXd& y0,
+                     const Eigen::VectorXd& y1, double hs, double call, double floor) const;
 
  private:
-  Eigen::VectorXd atol_;
+  Eigen::VectorXd atol_, scale_;
   double rtol_ = 0.0, span_ = 0.0;
 };
 

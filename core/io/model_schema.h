@@ -23,8 +23,8 @@
 // "type" is as the docs say it ("number", "integer", "boolean", "string", "array of 3 numbers",
 // "number or expression of t", "object", "array"); "constraint" is a human-readable rule
 // ("> 0", "one of a, b"); "default" is the value an absent optional key takes, as a JSON value
-// ([0, 0, -9.81], "hht", 1e-08); "object" names the definition of a nested object ("type":
-// "object") or of the items of a list ("type": "array"). "constraint", "default" and
+// ([0, 0, -9.81], "generalized-alpha", 1e-08); "object" names the definition of a nested
+// object ("type": "object") or of the items of a list ("type": "array"). "constraint", "default" and
 // "object" are left out when there is none; an optional key without "default" is left unset
 // (or its default depends on other keys, see docs/model-format.md). Rules across keys (a rigid
 // body's mass and inertia, or shape and density; points needing s or uv by the body they name)

@@ -157,7 +157,7 @@ struct Sensor {
 struct Solver {
   std::string analysis = "dynamic";  // "dynamic", "static"
   double t_end = 1.0;                // s
-  std::string integrator = "hht";    // "abm-pece", "hht", ...
+  std::string integrator = "generalized-alpha";  // the most accurate per CPU second (docs/tradeoff.md)
   double step = 1e-3;                // s
   std::optional<double> rtol, atol;
   std::optional<double> output_step;  // s; default: step

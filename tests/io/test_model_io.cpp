@@ -295,7 +295,7 @@ TEST(ModelIo, EmptyObjectIsAValidModelWithDefaults) {
   ASSERT_TRUE(valid("{}", m));
   EXPECT_EQ(m.gravity, (spec::Vec3{0, 0, -9.81}));
   EXPECT_TRUE(m.bodies.empty());
-  EXPECT_EQ(m.solver.integrator, "hht");
+  EXPECT_EQ(m.solver.integrator, "generalized-alpha");
   EXPECT_FALSE(m.solver.output_step);
   EXPECT_FALSE(m.solver.rtol);
 }

@@ -213,7 +213,7 @@ TEST(ModelSchema, RequiredKeysAndDefaults) {
   EXPECT_EQ(findField(model, "bodies")->at("object"), "body");
   const json solver = fieldsOf(s, "solver");
   EXPECT_EQ(findField(solver, "t_end")->at("default"), 1.0);
-  EXPECT_EQ(findField(solver, "integrator")->at("default"), "hht");
+  EXPECT_EQ(findField(solver, "integrator")->at("default"), "generalized-alpha");
   EXPECT_EQ(findField(solver, "tolerance")->at("default"), 1e-8);
   EXPECT_EQ(findField(solver, "load_steps")->at("default"), 10);
   EXPECT_FALSE(findField(solver, "rtol")->contains("default"));
