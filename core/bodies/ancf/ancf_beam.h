@@ -1,9 +1,9 @@
 // Fully parameterized ANCF beam (the seed's Eqs. (7)-(8)): nodes k = 0..ne with
-// [r, r_x, r_y, r_z] (12 per node), 2-node elements (beam_element.h: elastic line approach).
-// Constant mass matrix with rotary inertia of the directors, gravity on the centreline,
-// Rayleigh damping -(alpha M + beta K) v. Markers at s: centreline position and a frame that
-// is a constant combination of the directors [r_x, r_y, r_z] (not normalized): all linear in
-// the coordinates.
+// [r, r_x, r_y, r_z] (12 per node), 2-node elements (beam_element.h: elastic line approach,
+// Euler-Bernoulli). Constant mass matrix with rotary inertia of the directors, gravity on the
+// centreline, Rayleigh damping -(alpha M + beta K) v. Markers at s: centreline position and a
+// frame that is a constant combination of the directors [r_x, r_y, r_z] (not normalized): all
+// linear in the coordinates.
 #pragma once
 
 #include <vector>

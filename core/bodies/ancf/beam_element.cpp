@@ -69,10 +69,19 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
   auto copy = [](const double* from, double* to, double c = 1.0) {
     for (int i = 0; i < 8; ++i) to[i] = c * from[i];
   };
-  // Elastic line: axial strain (5 points, exact) and curvatures (4 points).
+  // Elastic line: axial strain (5 points, exact).
   add(5, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0], 0.5), copy(f.rx, t.b[0]); });
-  add(4, sec.EIz, 0.0, [&](const Interp& f, Term& t) { copy(f.rxx, t.a[0]), copy(f.d1, t.b[0]); });
-  add(4, sec.EIy, 0.0, [&](const Interp& f, Term& t) { copy(f.rxx, t.a[0]), copy(f.d2, t.b[0]); });
+  // Curvatures r_xx . d / (|d| |r_x|) (curvature_term.h) at 4 Gauss points: towards the
+  // width d1 (E Iz) and towards d2 (E Iy).
+  gauss(4, x, w);
+  for (int g = 0; g < 4; ++g) {
+    const Interp f = interpolation(x[g], L);
+    for (int c = 0; c < 2; ++c) {
+      double wk[3][8];
+      copy(f.rx, wk[0]), copy(f.rxx, wk[1]), copy(c == 0 ? f.d1 : f.d2, wk[2]);
+      bending_.emplace_back(wk, w[g] * L * (c == 0 ? sec.EIz : sec.EIy));
+    }
+  }
   // Torsion (d2_x . d1 - d1_x . d2) / 2.
   add(2, sec.GJ, 0.0, [&](const Interp& f, Term& t) {
     t.products = 2;
@@ -82,7 +91,9 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
   // Shear and cross-section strains at the two nodes only (Lobatto), where the directors are
   // nodal values: inside an element the linearly interpolated directors shrink and lag the
   // cubic centreline under large rotations, and penalizing that locks (shear and thickness
-  // locking: a 3-element seed cantilever came out 20 % too stiff with 3 Gauss points).
+  // locking: a 3-element seed cantilever came out 20 % too stiff with 3 Gauss points). The
+  // shear terms hold the nodal directors normal to the tangent; bending never sees them, so
+  // the beam bends as Euler-Bernoulli.
   add(0, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d1, t.b[0]); });
   add(0, sec.kGA, 0.0, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0]), copy(f.d2, t.b[0]); });
   add(0, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.d1, t.a[0], 0.5), copy(f.d1, t.b[0]); });
