@@ -154,11 +154,10 @@ TEST(ExtremesStiffness, SlenderBeamLOverH1e4) {
 TEST(ExtremesStiffness, StubbyBeamLOverH2) {
   // L = 1 m, h = 0.5 m, a small tip load (P L^2 / EI = 1e-3, E = 2e11: P = 1.04 MN). Beam
   // theory references: Euler-Bernoulli P L^3 / 3 EI, and Timoshenko, which adds P L / (k G A)
-  // (k = 5/6): +19.5 % here. The cable is Euler-Bernoulli by construction. The ANCF beam's
-  // elastic-line bending takes the curvature from the centreline (r_xx . d), so its shear
-  // terms only tilt the directors and it deflects as Euler-Bernoulli (measured: 1e-8 from it,
-  // on 4 to 64 elements) - shear does not show up at L/h = 2 (reported; docs/design.md
-  // lists k G A shear). Here: the converged mesh, within the two beam theories.
+  // (k = 5/6): +19.5 % here. The cable is Euler-Bernoulli by construction, and so is the
+  // ANCF beam (docs/design.md: its curvature is the centreline's, r_xx . d / (|d| |r_x|), and
+  // its shear terms only tilt the directors; measured 1e-8 from Euler-Bernoulli on 4 to 64
+  // elements). Here: the converged mesh, within the two beam theories.
   Beam b;
   b.h = 0.5;
   const double P = 1e-3 * b.EI() / (b.L * b.L);
