@@ -122,6 +122,34 @@ TEST(ModalScenes, WithoutModesTheModalBeamIsTheRigidBeam) {
   EXPECT_LT(maxTipDifference(rigid, modal), 1e-9);
 }
 
+TEST(ModalScenes, WithoutModesTheModalBeamConvergesToTheRigidBeamUnderTheImplicitIntegrators) {
+  // Reference: the rigid beam. The index-3 implicit integrators hold p^T p_dot = 0 only to
+  // O(h^2), and the rigid and the modal quadratic-velocity forms differ by a multiple of it,
+  // so the two runs differ by O(h^2) and meet as h -> 0. Measured (hht and generalized-alpha
+  // alike): 1.3e-6, 3.3e-7, 8.3e-8 m at h = 2e-3, 1e-3, 5e-4 (ratio 4.0: second order). The
+  // hht of before issue 13 gave the same numbers (measured with its build): the difference
+  // reported then (1e-6 m over 2 s at h = 1e-3) is this discretization error, not a defect.
+  for (const char* integrator : {"hht", "generalized-alpha"}) {
+    double last = 0;
+    for (const char* h : {"2e-3", "1e-3", "5e-4"}) {
+      const std::vector<std::pair<std::string, std::string>> o = {
+          {"solver.integrator", std::string("\"") + integrator + "\""}, {"solver.step", h}};
+      std::string rigid_json = pendulum(R"J({"type": "rigid"})J");
+      std::string modal_json = pendulum(R"J({"type": "modal", "modes": 0})J");
+      ASSERT_TRUE(io::applyOverrides(rigid_json, o).empty());
+      ASSERT_TRUE(io::applyOverrides(modal_json, o).empty());
+      RunResult r1, r2;
+      const auto rigid = test::runRows(rigid_json, r1);
+      const auto modal = test::runRows(modal_json, r2);
+      ASSERT_EQ(r2.status, "ok") << r2.error;
+      const double d = maxTipDifference(rigid, modal);
+      if (last > 0) EXPECT_NEAR(last / d, 4.0, 0.4) << integrator << " h = " << h;
+      last = d;
+    }
+    EXPECT_LT(last, 1e-7) << integrator;
+  }
+}
+
 TEST(ModalScenes, StiffModalBeamApproachesTheRigidBeam) {
   // The elastic part of the tip motion scales as 1/E: a thousand times stiffer, a thousand
   // times closer (within a factor of 3 for the discrete time stepping).
