@@ -278,7 +278,8 @@ double staticDeflection(const BeamFeModel& fe, const MatrixXd& V, const std::vec
 TEST(BeamModes, CraigBamptonFrequenciesBoundTheFreeOnesFromAboveAndConverge) {
   // Reference: free-free frequencies of the same FE mesh. The CB basis spans a subspace of the
   // FE space, so its Rayleigh-Ritz frequencies are upper bounds; they converge as modes grow.
-  BeamModalInput in = steelBar(2.0, 40, 16);
+  // As many free modes as the largest CB set keeps (16 + 6): every CB frequency has its bound.
+  BeamModalInput in = steelBar(2.0, 40, 16 + 6);
   const ModalBasis free = beamModes(in);
   in.mode_set = "craig-bampton";
   in.interface_s = {0.0, 1.0};
@@ -289,6 +290,7 @@ TEST(BeamModes, CraigBamptonFrequenciesBoundTheFreeOnesFromAboveAndConverge) {
     // The whole orthonormalized set is kept: m fixed-interface + 12 constraint modes - 6 rigid.
     const int kept = m + 6;
     ASSERT_EQ(cb.modes(), kept);
+    ASSERT_LE(kept, free.modes());
     double error = 0;
     for (int k = 0; k < kept; ++k) {
       EXPECT_GE(cb.frequencies_hz[k], free.frequencies_hz[k] * (1 - 1e-10)) << m << " " << k;
