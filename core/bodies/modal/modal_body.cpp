@@ -1,5 +1,7 @@
 #include "bodies/modal/modal_body.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "bodies/rigid/euler_frame.h"
@@ -42,13 +44,22 @@ ModalBody::ModalBody(std::string name, ModalBodyData data)
 }
 
 void ModalBody::coordinateScale(RefVec s) const {
-  // A modal coordinate's typical change: the one that moves its mode's largest point by 1 m.
+  // Modal coordinate j: 1 / (the largest displacement per unit a_j of the body's material),
+  // a lump's displacement being the RMS over its own mass, translation plus the rotation of
+  // its rotary inertia: d^2 = |Phi_j|^2 + Psi_j^T J Psi_j / m. With the rotation counted, a
+  // torsion mode of a beam (no translation of the centreline: Phi_j is round-off) gets the
+  // motion of its sections, not 1 / round-off.
   s.setOnes();
   for (int j = 0; j < n_; ++j) {
-    double peak = 0.0;
-    for (const MassPoint& k : data_.basis.mass_points) peak = std::max(peak, k.Phi.col(j).norm());
-    for (const ModalPoint& k : data_.basis.nodes) peak = std::max(peak, k.Phi.col(j).norm());
-    if (peak > 0) s[kA + j] = 1.0 / peak;
+    double peak2 = 0.0;
+    for (const MassPoint& k : data_.basis.mass_points) {
+      double d2 = k.Phi.col(j).squaredNorm();
+      if (k.m > 0) d2 += k.Psi.col(j).dot(k.J * k.Psi.col(j)) / k.m;
+      peak2 = std::max(peak2, d2);
+    }
+    for (const ModalPoint& k : data_.basis.nodes)
+      peak2 = std::max(peak2, k.Phi.col(j).squaredNorm());
+    if (peak2 > 0 && std::isfinite(peak2)) s[kA + j] = 1.0 / std::sqrt(peak2);
   }
 }
 

@@ -45,6 +45,12 @@ class ModalBody final : public Body {
 
   int size() const override { return 7 + n_; }
   std::string formulation() const override { return "modal"; }
+  // 1 for r and p; for modal coordinate j, the amplitude (Phi, Psi per unit a_j) that moves the
+  // most displaced lump of the body's material by 1 m, as a position's scale is 1 m: a lump's
+  // displacement is its translation and its rotation at its radius of gyration,
+  // sqrt(|Phi_j|^2 + Psi_j^T J Psi_j / m), so that torsion modes count. Since
+  // sum m d_j^2 = Maa_jj over the lumps, the scale is at most sqrt(mass / Maa_jj) (sqrt(mass
+  // in kg) for mass-normalized modes), the bound met by a mode that moves every lump alike.
   void coordinateScale(RefVec s) const override;
   void initialState(RefVec q, RefVec v) const override;
   int addMarker(const MarkerSpec& m) override;

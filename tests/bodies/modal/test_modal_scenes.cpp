@@ -1,9 +1,13 @@
 // Modal bodies in assembled systems, against stated references: the simply supported
 // Euler-Bernoulli beam (modal superposition and frequencies), the rigid body (no modes, or
-// stiffness -> infinity), finite differences of the assembled Jacobians, energy conservation.
+// stiffness -> infinity), finite differences of the assembled Jacobians, energy conservation;
+// the modal coordinates' scales (their bound from the modal mass) and adaptive runs of the
+// flexible slider-crank against a fine fixed-step one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "bodies/modal/modal_body.h"
 #include "io/csv.h"
@@ -383,6 +387,90 @@ TEST(ModalScenes, ModalPlateAndAncfPlateAgreeOnTheFirstFrequency) {
   ASSERT_FALSE(wm.empty());
   ASSERT_FALSE(wa.empty());
   EXPECT_NEAR(wm[0] / wa[0], 1.0, 1e-3) << wm[0] << " vs " << wa[0];
+}
+
+TEST(ModalScenes, ModalCoordinateScalesAreTheAmplitudesThatMoveTheBodyByAMetre) {
+  // The scale of modal coordinate j (atol_j = rtol scale_j in the adaptive integrators) moves
+  // the mode's most displaced lump by 1 m. Reference: sum m d_j^2 = Maa_jj over the lumps
+  // (d_j the lump's displacement per unit a_j, rotation at its radius of gyration included),
+  // so the largest d_j is at least the RMS sqrt(Maa_jj / m): scale_j <= sqrt(m / Maa_jj),
+  // equality for a mode that moves every lump alike. The beam modes here spread over the whole
+  // length (peak over RMS from sqrt(2) for a sine to about 4; measured scale_j / sqrt(m /
+  // Maa_jj) 0.23 to 0.59), hence the range [0.1, 1]. Before: the torsion modes, whose
+  // centreline does not move, got 1 / round-off (1.6e14 on the slider-crank's rod, 1.1e14 and
+  // 1.0e15 on the seed beam).
+  for (const char* file :
+       {"flexible-slider-crank.json", "seed-modal-beam.json", "slider-crank-modes-file.json"}) {
+    auto sim = test::build(test::readModel(file));
+    const VecX& scale = sim->system().coordinateScale();
+    int checked = 0;
+    for (const auto& body : sim->system().bodies()) {
+      const auto* modal = dynamic_cast<const ModalBody*>(body.get());
+      if (!modal) continue;
+      const ModalBasis& b = modal->basis();
+      double m = 0;
+      for (const MassPoint& p : b.mass_points) m += p.m;
+      for (int j = 0; j < modal->modes(); ++j) {
+        double Mjj = 0;
+        for (const MassPoint& p : b.mass_points)
+          Mjj += p.m * p.Phi.col(j).squaredNorm() + p.Psi.col(j).dot(p.J * p.Psi.col(j));
+        const double s = scale[body->offset() + 7 + j], bound = std::sqrt(m / Mjj);
+        ASSERT_TRUE(std::isfinite(s)) << file << " mode " << j;
+        EXPECT_LE(s, bound * (1 + 1e-12)) << file << " mode " << j;
+        EXPECT_GE(s, 0.1 * bound) << file << " mode " << j;
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 0) << file;
+  }
+}
+
+// Max |column - reference| over the rows, for columns 1.. (t is column 0), relative to the
+// largest |reference| of each column.
+std::vector<double> relativeDifferences(const std::vector<std::vector<double>>& rows,
+                                        const std::vector<std::vector<double>>& ref) {
+  std::vector<double> err(ref.front().size(), 0.0), peak(ref.front().size(), 0.0);
+  for (size_t i = 0; i < std::min(rows.size(), ref.size()); ++i)
+    for (size_t k = 1; k < ref[i].size(); ++k) {
+      err[k] = std::max(err[k], std::abs(rows[i][k] - ref[i][k]));
+      peak[k] = std::max(peak[k], std::abs(ref[i][k]));
+    }
+  for (size_t k = 1; k < err.size(); ++k) err[k] /= peak[k];
+  return err;
+}
+
+TEST(ModalScenes, FlexibleSliderCrankRunsAdaptivelyAtRtol1e4) {
+  // Adaptive rk45 and abm-pece at rtol = 1e-4 on models/flexible-slider-crank.json, over
+  // 0.15 s (rk45 used to blow up at t = 0.111 s, abm-pece at 0.003 s, with the rod's torsion
+  // mode at a scale of 1.6e14). Reference: generalized-alpha at the fixed step 1e-5 s
+  // (its own error against rk45 at rtol 1e-7, relative to each sensor's peak: 8e-7 slider.x,
+  // 1.2e-3 mid.y, 1.6e-3 mid.z; measured for both adaptive runs against it: 8e-7, 1.2e-3,
+  // 1.6e-3). mid.z is the rod's out-of-plane (gravity) bending alone: the mechanism is planar.
+  auto scene = [](const std::vector<std::pair<std::string, std::string>>& sets) {
+    std::string json = test::readModel("flexible-slider-crank.json");
+    EXPECT_TRUE(io::applyOverrides(json, sets).empty());
+    return json;
+  };
+  RunResult r;
+  const auto ref = test::runRows(
+      scene({{"solver.t_end", "0.15"}, {"solver.integrator", "\"generalized-alpha\""},
+             {"solver.step", "1e-5"}}),
+      r);
+  ASSERT_EQ(r.status, "ok") << r.error;
+  for (const char* integrator : {"rk45", "abm-pece"}) {
+    const auto rows = test::runRows(
+        scene({{"solver.t_end", "0.15"},
+               {"solver.integrator", std::string("\"") + integrator + "\""},
+               {"solver.rtol", "1e-4"}}),
+        r);
+    EXPECT_EQ(r.status, "ok") << integrator << ": " << r.error;
+    if (r.status != "ok") continue;
+    ASSERT_EQ(rows.size(), ref.size()) << integrator;
+    const std::vector<double> err = relativeDifferences(rows, ref);
+    EXPECT_LT(err[1], 1e-5) << integrator << " slider.x";  // column order: the model's sensors
+    EXPECT_LT(err[4], 5e-3) << integrator << " mid.y";
+    EXPECT_LT(err[5], 1e-2) << integrator << " mid.z";
+  }
 }
 
 }  // namespace
