@@ -1,5 +1,6 @@
 #include "linalg/kkt_solver.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <klu.h>
@@ -30,6 +31,8 @@ class KluSolver final : public KktSolver {
       D_ = Eigen::MatrixXd::Zero(A.rows(), A.cols());
       lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(A.rows());
       x_ = Eigen::VectorXd::Zero(A.rows());
+      row_scale_ = Eigen::VectorXd::Ones(A.rows());
+      col_scale_ = Eigen::VectorXd::Ones(A.cols());
       return;
     }
     symbolic_ = klu_analyze(static_cast<int>(A.rows()), const_cast<int*>(A.outerIndexPtr()),
@@ -40,15 +43,7 @@ class KluSolver final : public KktSolver {
   bool factorize(const SparseMatrix& A) override {
     ++factorizations_;
     if (empty_) return true;
-    if (dense_) {
-      D_.setZero();
-      for (int j = 0; j < A.outerSize(); ++j)
-        for (SparseMatrix::InnerIterator it(A, j); it; ++it) D_(it.row(), j) = it.value();
-      lu_.compute(D_);
-      // Singular (or numerically so): the smallest pivot against the largest.
-      const auto piv = lu_.matrixLU().diagonal().cwiseAbs();
-      return piv.minCoeff() > 1e-14 * piv.maxCoeff();
-    }
+    if (dense_) return factorizeDense(A);
     int* Ap = const_cast<int*>(A.outerIndexPtr());
     int* Ai = const_cast<int*>(A.innerIndexPtr());
     double* Ax = const_cast<double*>(A.valuePtr());
@@ -71,14 +66,44 @@ class KluSolver final : public KktSolver {
   void solve(Eigen::Ref<Eigen::VectorXd> b) override {
     if (empty_) return;
     if (dense_) {
+      // A = R^-1 S C^-1: x = C S^-1 R b.
+      b.array() *= row_scale_.array();
       x_ = lu_.solve(b);
-      b = x_;
+      b.array() = x_.array() * col_scale_.array();
       return;
     }
     klu_solve(symbolic_, numeric_, static_cast<int>(b.size()), 1, b.data(), &common_);
   }
 
  private:
+  // The dense path: S = R A C equilibrated (R scales every row to a largest magnitude of 1,
+  // then C every column, as LAPACK's dgeequ), S = P^-1 L U with partial pivoting. Singular
+  // when a pivot of S is at most kSingularPivot: the entries of S are at most 1 and each
+  // column reaches 1, so the test does not depend on the units of the rows and columns (a
+  // stiffness of 4e11 N/m next to a constraint row of 1). An exactly singular A (a free
+  // direction, a redundant constraint) stays singular under any scaling; its pivot is round-off
+  // of S, about 1e-16.
+  bool factorizeDense(const SparseMatrix& A) {
+    D_.setZero();
+    for (int j = 0; j < A.outerSize(); ++j)
+      for (SparseMatrix::InnerIterator it(A, j); it; ++it) D_(it.row(), j) = it.value();
+    const Eigen::Index n = D_.rows();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double m = D_.row(i).cwiseAbs().maxCoeff();
+      if (!(m > 0) || !std::isfinite(m)) return false;  // a zero (or non-finite) row
+      row_scale_[i] = 1.0 / m;
+      D_.row(i) *= row_scale_[i];
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double m = D_.col(j).cwiseAbs().maxCoeff();
+      if (!(m > 0) || !std::isfinite(m)) return false;  // a zero (or non-finite) column
+      col_scale_[j] = 1.0 / m;
+      D_.col(j) *= col_scale_[j];
+    }
+    lu_.compute(D_);
+    return lu_.matrixLU().diagonal().cwiseAbs().minCoeff() > kSingularPivot;
+  }
+
   klu_common common_;
   klu_symbolic* symbolic_ = nullptr;
   klu_numeric* numeric_ = nullptr;
@@ -87,9 +112,14 @@ class KluSolver final : public KktSolver {
   bool empty_ = false;
   // Dense path for systems up to kDenseLimit unknowns.
   static constexpr int kDenseLimit = 40;
+  // Smallest pivot of the equilibrated matrix that is not singular: above the round-off of
+  // an exactly singular one (measured 4e-16 at most, tests/linalg/test_kkt_solver.cpp), far
+  // below the pivots of well-posed ones (measured 1e-6 at least over the test suite: a chain
+  // of masses from 1e3 to 1e6 kg; 0.05 for the stubby ANCF cable).
+  static constexpr double kSingularPivot = 1e-12;
   bool dense_ = false;
   Eigen::MatrixXd D_;
-  Eigen::VectorXd x_;
+  Eigen::VectorXd x_, row_scale_, col_scale_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 

@@ -4,7 +4,8 @@
 // factorizations reuse the pivot sequence (klu_refactor, no allocation) and fall back to a
 // pivoting klu_factor when the reciprocal pivot growth degrades. Systems of at most 40
 // unknowns (rigid mechanisms, modal bodies) are factored by a dense LU with partial pivoting
-// instead, which is faster than the sparse bookkeeping at that size.
+// instead, which is faster than the sparse bookkeeping at that size; it equilibrates rows and
+// columns first, so that its singularity test does not depend on their units.
 #pragma once
 
 #include <memory>

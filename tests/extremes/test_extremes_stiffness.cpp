@@ -1,11 +1,13 @@
 // Stability at the extremes, stiffness: one cantilever with Young's modulus from 1e5 to 1e12 Pa
 // (ANCF beam, ANCF cable, modal) against the elastica and Euler-Bernoulli; a slender (L/h =
-// 1e4) and a stubby (L/h = 2, Timoshenko) beam; the softest and stiffest beams in dynamics.
+// 1e4) and a stubby (L/h = 2, Timoshenko) beam, the stubby cable under its weight; the softest
+// and stiffest beams in dynamics.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "extremes/extremes.h"
+#include "linalg/kkt_solver.h"
 #include "support/frequencies.h"
 
 namespace flexmbd {
@@ -178,17 +180,57 @@ TEST(ExtremesStiffness, StubbyBeamLOverH2) {
     b.elements = ne;
     EXPECT_NEAR(-staticTip(b, P).second / bending, 1.0, 1e-4) << "cable, " << ne << " elements";
   }
-  // Known, not fixed: 4 cable elements (30 unknowns: the dense LU) call this well-posed problem
-  // singular at load step 7. The dense LU's test (smallest pivot under 1e-14 of the largest)
-  // is not scale-aware, and axial stiffness E A / l_e = 4e11 against constraint rows of 1
-  // puts the constraint pivots near 1e-23 of it. It fails loudly, never silently.
+  // 4 cable elements (30 unknowns: the dense LU). Stiffness entries near 4e11 N/m (E A / l_e
+  // = 2e11 N/m per element) against constraint rows of 1 put the smallest pivot at 1.3e-12 of
+  // the largest at the start and under 1e-14 (measured 9e-15) by load step 7, where the dense
+  // LU's former unscaled test called it singular. Equilibrated, its smallest pivot is 0.05: it
+  // is well-posed, and the cubic Hermite cable holds the cubic deflection exactly, so 4
+  // elements meet the same 1e-4 as 8 and 16 (measured 6e-8).
   b.elements = 4;
   const extremes::Run four =
       extremes::run(cantilever(b, tipLoad(P), R"J({"analysis": "static", "load_steps": 10})J"));
-  if (four.result.status == "ok")
-    EXPECT_NEAR(-four.last("tip.z") / bending, 1.0, 1e-4);
-  else
-    EXPECT_NE(four.result.error.find("singular tangent matrix"), std::string::npos) << four.result.error;
+  ASSERT_EQ(four.result.status, "ok") << four.result.error;
+  extremes::measured("cable4_rel_error", -four.last("tip.z") / bending - 1);
+  EXPECT_NEAR(-four.last("tip.z") / bending, 1.0, 1e-4);
+}
+
+TEST(ExtremesStiffness, StubbyCableSagsUnderGravityAsEulerBernoulli) {
+  // The L/h = 2 cable of StubbyBeamLOverH2 on 4 elements (the dense LU, stiffness entries near
+  // 4e11 N/m next to constraint rows of 1) under its own weight. Reference: Euler-Bernoulli,
+  // w = q L^4 / (8 EI) with q = rho A g (2.3e-6 m); the cable is Euler-Bernoulli, its cubic
+  // Hermite elements with consistent loads give the exact nodal deflection of the linear beam,
+  // and q L^3 / EI = 1.8e-5 leaves the geometric nonlinearity near (q L^3 / EI)^2 = 3e-10.
+  // Margin 1e-6: the last Newton correction is below 1e-8 m (1e-8 (scale + |q|)), and the
+  // error after it quadratically smaller on this nearly linear problem (measured 5e-13).
+  Beam b;
+  b.h = 0.5;
+  b.type = "ancf-cable";
+  b.elements = 4;
+  const double sag = b.rhoA() * 9.81 * std::pow(b.L, 4) / (8 * b.EI());
+  const extremes::Run r = extremes::run(cantilever(
+      b, "", R"J({"analysis": "static", "load_steps": 10})J", "[0, 0, -9.81]"));
+  ASSERT_EQ(r.result.status, "ok") << r.result.error;
+  extremes::measured("sag_rel_error", -r.last("tip.z") / sag - 1);
+  EXPECT_NEAR(-r.last("tip.z") / sag, 1.0, 1e-6);
+  // The same cable with no clamp, at its straight state: the tangent stiffness (the static
+  // solver's Newton matrix with mu = 0) leaves its rigid motions free, so it is singular in any
+  // units, and the dense LU still says so (a clamped one is not).
+  for (bool clamped : {true, false}) {
+    std::string json = cantilever(b, "", R"J({"analysis": "static"})J", "[0, 0, -9.81]");
+    const std::string clamp =
+        R"J({"name": "clamp", "type": "fixed", "a": {"body": "bar", "s": 0}, "b": {"body": "ground"}})J";
+    if (!clamped) json.replace(json.find(clamp), clamp.size(), "");
+    auto sim = test::build(json);
+    MultibodySystem& sys = sim->system();
+    ASSERT_EQ(sys.numConstraints() > 0, clamped);
+    VecX q, v;
+    sys.initialState(q, v);
+    sys.evaluate(0.0, q, v);
+    sys.assembleKkt(VecX::Zero(q.size()), VecX::Zero(sys.numConstraints()), {0.0, 1.0, 0.0, 1.0});
+    auto solver = makeKktSolver("klu");
+    solver->analyze(sys.kkt());
+    EXPECT_EQ(solver->factorize(sys.kkt()), clamped) << (clamped ? "clamped" : "free");
+  }
 }
 
 TEST(ExtremesStiffness, StiffestBeamUnderGravityOscillatesAboutItsStaticSag) {
