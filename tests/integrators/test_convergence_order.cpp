@@ -2,14 +2,18 @@
 // halving, p = log2(|y_h - y_h/2| / |y_h/2 - y_h/4|) over the final coordinates q (max norm),
 // on (a) a torque-free asymmetric rigid body (Euler parameters, configuration-dependent mass
 // matrix), (b) a double pendulum (two rigid bodies, revolute joints: index-3 constraints) and
-// a driven slider-crank (a closed loop), and (c) a flexible ANCF cable pendulum and a modal
-// beam pendulum. The reference is the integrator's own sequence of halved steps (self-
+// a slider-crank spun up by a torque (a closed loop), and (c) a flexible ANCF cable pendulum
+// and a modal beam pendulum. The reference is the integrator's own sequence of halved steps (self-
 // convergence: the difference of two runs falls as h^p when both are in the asymptotic range).
 // Nominal orders: hht and generalized-alpha 2, fixed-step abm-pece 4 (AB4-AM4), rk45 5.
 //
-// Measured (Release, the steps below; table in docs/tradeoff.md):
-//   scene            hht    generalized-alpha   abm-pece   rk45
-//   (see kMeasured below, filled from a run of this test)
+// Measured orders of the finer pair (Release, the steps below; docs/tradeoff.md):
+//   scene             hht (before issue 13)   generalized-alpha   abm-pece   rk45
+//   free body         1.99 (1.00)             2.00                4.12       5.09
+//   double pendulum   2.00 (1.55)             2.00                3.90       5.57
+//   slider-crank      2.00 (1.92)             2.00                4.15       5.31
+//   ANCF cable        1.88 (1.88)             1.92                3.93       4.99
+//   modal beam        1.92 (2.04)             1.95                4.74       4.90
 #include <gtest/gtest.h>
 
 #include <cmath>

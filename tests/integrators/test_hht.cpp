@@ -111,9 +111,11 @@ class HhtSchemes : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(HhtSchemes, AdaptiveErrorFallsWithRtol) {
   // One period of the large pendulum, sampled every quarter period: x = x0, 0, -x0, 0, x0
-  // (exact). The largest error falls with rtol (about as rtol^(2/3): error per step control of
-  // a second-order method). Measured (hht): rtol 1e-4, 1e-6, 1e-8: errors 1.9e-2, 7.5e-4,
-  // 3.1e-5 in 106, 456, 2090 steps, 5 or 6 rejected (fixed 1 ms: 3300 steps for 5e-5).
+  // (exact). The largest error falls in proportion to rtol (error per unit step control of a
+  // second-order method: sqrt(10) more sub-steps per decade). Measured (hht): rtol 1e-4, 1e-6,
+  // 1e-8: errors 3.9e-5, 1.2e-6, 2.4e-8 in 1425, 14190, 141924 sub-steps, 5 to 7 rejected
+  // (generalized-alpha 3.3e-5, 1.0e-6, 2.0e-8). Before the shared stepper (error per step,
+  // RMS norm): 1.9e-2, 7.5e-4, 3.1e-5 in 106, 456, 2090 steps.
   const double T = pendulumPeriod(), x0 = std::sin(kTheta0);
   const double reference[5] = {x0, 0.0, -x0, 0.0, x0};
   const char* rtols[3] = {"1e-4", "1e-6", "1e-8"};
@@ -128,10 +130,12 @@ TEST_P(HhtSchemes, AdaptiveErrorFallsWithRtol) {
     errors[k] = 0;
     for (int i = 0; i < 5; ++i) errors[k] = std::max(errors[k], std::abs(r.x[i] - reference[i]));
     steps[k] = r.r.stats.steps;
+    std::cout << "  " << GetParam() << " rtol " << rtols[k] << ": error " << errors[k] << ", "
+              << steps[k] << " steps, " << r.r.stats.rejected << " rejected\n";
   }
   EXPECT_LT(errors[1], errors[0] / 10);
   EXPECT_LT(errors[2], errors[1] / 10);
-  EXPECT_LT(errors[2], 1e-4);
+  EXPECT_LT(errors[2], 1e-7);
   EXPECT_GT(steps[2], steps[1]);
   EXPECT_GT(steps[1], steps[0]);
 }
@@ -170,8 +174,9 @@ TEST(HhtAdaptive, StepGrowsInSmoothPhasesAndShrinksOnASharpEvent) {
   // The kick at t = 0, free oscillation, a second pulse (50 ms, -40 N) at t = 1; output every
   // 0.05 s. From the first sub-step of 0.1 ms the step grows in the free oscillation, and
   // shrinks at the second pulse, whose onset rejects a step. Reference at the outputs: the
-  // Duhamel integrals. Measured: sub-steps >= 6.3 ms and <= 5 per output step in (0.7, 1.0],
-  // 18 in (1.0, 1.05] ending at 1.8 ms; 7 rejected, 4 of them after t = 1; error 6.6e-4.
+  // Duhamel integrals. Measured (error per unit step over each 0.05 s call): sub-steps >= 3.2
+  // ms and <= 15 per output step in (0.7, 1.0], 105 in (1.0, 1.05] ending at 0.37 ms; 19
+  // rejected, 10 of them after t = 1; error 9.4e-5.
   const std::vector<Pulse> pulses = {{0.0, 0.005, 100.0}, {1.0, 0.05, -40.0}};
   auto sim = build(oscillator(pulses, R"({"t_end": 1})"));
   IntegratorOptions o;
@@ -204,6 +209,10 @@ TEST(HhtAdaptive, StepGrowsInSmoothPhasesAndShrinksOnASharpEvent) {
       error = std::max(error, std::abs(s.q[0] - 1.0 - pulseResponse(pulses, s.t)));
   }
   const IntegratorStats st = hht.stats();
+  std::cout << "  sub-steps >= " << h_smooth << " s and <= " << smooth << " per output step in "
+            << "(0.7, 1.0], " << onset << " in (1.0, 1.05] ending at " << h_onset << " s; "
+            << st.rejected << " rejected, " << st.rejected - rejected_before
+            << " after t = 1; error " << error << "\n";
   EXPECT_GT(h_smooth, 20 * o.initial_step);  // grew in the free oscillation
   EXPECT_GE(onset, 2 * smooth);              // shrank at the second pulse
   EXPECT_LT(h_onset, h_smooth / 2);
