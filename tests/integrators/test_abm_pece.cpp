@@ -13,6 +13,7 @@
 #include "analysis/initial_conditions.h"
 #include "integrators/abm_pece.h"
 #include "support/fixture.h"
+#include "support/pendulum.h"
 
 namespace flexmbd {
 namespace {
@@ -40,16 +41,9 @@ double pendulumX(int quarter) {
 }
 
 std::string pendulum(const std::string& solver) {
-  const double x = std::sin(kTheta0), z = -std::cos(kTheta0);
-  return R"({
-    "bodies": [{"name": "ball", "type": "rigid", "mass": 1.0, "inertia": [0.001, 0.001, 0.001],
-                "position": [)" + num(x) + ", 0, " + num(z) + R"(]}],
-    "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-                "a": {"body": "ball", "point": [)" + num(-x) + ", 0, " + num(-z) + R"(]},
-                "b": {"body": "ground"}}],
-    "sensors": [{"name": "p", "type": "position", "at": {"body": "ball"}, "component": "x"}],
-    "solver": {"integrator": "abm-pece", "t_end": )" + num(3 * kPeriod) + R"(, "output_step": )" +
-         num(kPeriod / 4) + ", " + solver + "}}";
+  return test::largePendulum(kTheta0, R"({"integrator": "abm-pece", "t_end": )" +
+                                          num(3 * kPeriod) + R"(, "output_step": )" +
+                                          num(kPeriod / 4) + ", " + solver + "}");
 }
 
 // Three periods of the pendulum through Simulation: the largest |x - exact| at the quarter

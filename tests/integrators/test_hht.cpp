@@ -14,6 +14,7 @@
 #include "analysis/initial_conditions.h"
 #include "integrators/hht.h"
 #include "support/fixture.h"
+#include "support/pendulum.h"
 
 namespace flexmbd {
 namespace {
@@ -33,17 +34,7 @@ using test::ellipticK;
 constexpr double kTheta0 = 2.5;
 double pendulumPeriod() { return 4 * std::sqrt(1.001 / 9.81) * ellipticK(std::sin(kTheta0 / 2)); }
 
-std::string pendulum(const std::string& solver) {
-  const double x = std::sin(kTheta0), z = -std::cos(kTheta0);
-  return R"({
-    "bodies": [{"name": "ball", "type": "rigid", "mass": 1.0, "inertia": [0.001, 0.001, 0.001],
-                "position": [)" + exact(x) + ", 0, " + exact(z) + R"(]}],
-    "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-                "a": {"body": "ball", "point": [)" + exact(-x) + ", 0, " + exact(-z) + R"(]},
-                "b": {"body": "ground"}}],
-    "sensors": [{"name": "p", "type": "position", "at": {"body": "ball"}, "component": "x"}],
-    "solver": )" + solver + "}";
-}
+std::string pendulum(const std::string& solver) { return test::largePendulum(kTheta0, solver); }
 
 // A 1 kg mass on a 100 N/m spring along x (anchored 100 m away: the force is exactly linear
 // along the axis), no gravity, at rest at x = 1, hit by half-sine force pulses

@@ -14,6 +14,7 @@
 
 #include "integrators/step_control.h"
 #include "support/fixture.h"
+#include "support/pendulum.h"
 
 namespace flexmbd {
 namespace {
@@ -55,16 +56,9 @@ std::string number(double x) {
 }
 
 std::string pendulum(const std::string& integrator, double rtol) {
-  const double x = std::sin(kTheta0), z = -std::cos(kTheta0);
-  return R"({
-    "bodies": [{"name": "ball", "type": "rigid", "mass": 1.0, "inertia": [0.001, 0.001, 0.001],
-                "position": [)" + number(x) + ", 0, " + number(z) + R"(]}],
-    "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-                "a": {"body": "ball", "point": [)" + number(-x) + ", 0, " + number(-z) + R"(]},
-                "b": {"body": "ground"}}],
-    "sensors": [{"name": "p", "type": "position", "at": {"body": "ball"}, "component": "x"}],
-    "solver": {"t_end": 3.0, "integrator": ")" + integrator + R"(", "step": 1e-3,
-               "output_step": 0.25, "rtol": )" + number(rtol) + "}}";
+  return test::largePendulum(kTheta0, R"({"t_end": 3.0, "integrator": ")" + integrator +
+                                          R"(", "step": 1e-3, "output_step": 0.25, "rtol": )" +
+                                          number(rtol) + "}");
 }
 
 TEST(ErrorNorm, IsTheLargestWeightedComponent) {
