@@ -205,6 +205,41 @@ TEST_P(ToleranceProportionality, PendulumErrorFallsWithRtolAndStaysWithinAConsta
   }
 }
 
+TEST(ToleranceProportionalityFlexible, SeedModalBeamErrorFallsWithRtol) {
+  // The seed's 6.1 scene (models/seed-modal-beam.json: a modal beam held at both ends, driven
+  // at mid-span), 0.5 s, mid-span deflection against generalized-alpha at a fixed 1e-5 s (its
+  // error, from the run at 2e-5 s, 2e-7 of the excursion; docs/tradeoff.md). Most of its
+  // coordinates barely move: before the shared stepper's max norm the error stayed 1.1e-3 of
+  // the excursion from rtol 1e-3 to 1e-7. Measured now (generalized-alpha) at rtol 1e-5, 1e-6,
+  // 1e-7: 3.6e-4, 7.1e-5, 8.6e-6 of the excursion (36, 71, 86 rtol: the 2 cm motion is 1/100 of
+  // the span that sets the default atol).
+  auto rows = [](const std::string& solver) {
+    std::string json = test::readModel("seed-modal-beam.json");
+    EXPECT_TRUE(io::applyOverrides(json, {{"solver", solver}}).empty());
+    RunResult r;
+    std::vector<std::vector<double>> out = test::runRows(json, r);
+    EXPECT_EQ(r.status, "ok") << r.error;
+    return out;
+  };
+  const auto ref = rows(R"({"t_end": 0.5, "step": 1e-5, "output_step": 1e-3})");
+  double excursion = 0;
+  for (const auto& row : ref) excursion = std::max(excursion, std::abs(row[1] - ref[0][1]));
+  double last = INFINITY;
+  for (double rtol : {1e-5, 1e-6, 1e-7}) {
+    const auto run = rows(R"({"t_end": 0.5, "step": 1e-3, "output_step": 1e-3, "rtol": )" +
+                          number(rtol) + "}");
+    ASSERT_EQ(run.size(), ref.size());
+    double err = 0;
+    for (size_t k = 0; k < run.size(); ++k) err = std::max(err, std::abs(run[k][1] - ref[k][1]));
+    const double rel = err / excursion;
+    std::cout << "  6.1 modal, rtol " << rtol << ": error/excursion " << rel << " = "
+              << rel / rtol << " rtol\n";
+    EXPECT_LT(rel, last / 4) << "rtol " << rtol;
+    EXPECT_LE(rel, 200 * rtol) << "rtol " << rtol;
+    last = rel;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Registered, ToleranceProportionality,
                          ::testing::Values(Proportionality{"hht", 5},
                                            Proportionality{"generalized-alpha", 5},
