@@ -55,7 +55,6 @@ void AbmPece::initialize(Dae& dae, const State& s) {
   scale2 << dae.coordinateScale(), dae.coordinateScale();
   norm_.initialize(scale2, options_);
   order_counts_.fill(0);
-  h_next_ = options_.initial_step;
   stepper_.initialize(s, options_.initial_step);
   restartAdaptive(s);
 }
@@ -245,7 +244,7 @@ void AbmPece::correctAndProject(Dae& dae, State& s, double t1, double hs) {
 
 // After an accepted sub-step: the differences at t_{n+1}, the order of the next sub-step
 // and its size (S&G 6.3, with levels for orders).
-void AbmPece::updateHistory(const State& s, const Estimates& e, double hs) {
+double AbmPece::updateHistory(const State& s, const Estimates& e, double hs) {
   const long n = s.q.size();
   // phi_1(n+1) = f_{n+1}, phi_{i+1}(n+1) = phi_i(n+1) - phi*_i(n), for every difference held.
   phi_.col(1).head(n) = s.v;
@@ -292,7 +291,7 @@ void AbmPece::updateHistory(const State& s, const Estimates& e, double hs) {
   double r = 2.0;
   if (!phase1_ && erk * std::ldexp(1.0, j + 1) > 0.5)
     r = erk <= 0.5 ? 1.0 : std::clamp(std::pow(0.5 / erk, 1.0 / (j + 1)), 0.5, 0.9);
-  h_next_ = r * hs;
+  return r * hs;
 }
 
 // A tolerance the arithmetic cannot meet: round-off of y alone above half of it (S&G's test,
@@ -328,8 +327,7 @@ double AbmPece::attemptSubStep(Dae& dae, State& s, double hs, double t1) {
 
 double AbmPece::acceptSubStep(const State& s, double hs, double) {
   ++order_counts_[order()];
-  updateHistory(s, est_, hs);
-  return h_next_;
+  return updateHistory(s, est_, hs);
 }
 
 // A rejected sub-step: retry shorter (at most half), a level lower when lower levels did
@@ -340,9 +338,8 @@ double AbmPece::rejectSubStep(double hs, double err) {
   const int k = order();
   if (lowerOrder(est_)) --level_;
   if (failures_ >= 3) level_ = 0;
-  h_next_ = hs * (std::isfinite(err) ? std::clamp(0.9 * std::pow(err, -1.0 / (k + 1)), 0.1, 0.5)
-                                     : 0.1);
-  return h_next_;
+  return hs * (std::isfinite(err) ? std::clamp(0.9 * std::pow(err, -1.0 / (k + 1)), 0.1, 0.5)
+                                  : 0.1);
 }
 
 }  // namespace flexmbd

@@ -64,7 +64,7 @@ class AbmPece final : public Integrator, private SubStepper {
   // Adaptive mode: the order of the next sub-step, its size (s), and how many accepted
   // sub-steps were taken at each order (index 1..kMaxOrder).
   int order() const { return kOrders[level_]; }
-  double nextStep() const { return h_next_; }
+  double nextStep() const { return stepper_.next(); }
   const std::array<long, kMaxOrder + 1>& orderCounts() const { return order_counts_; }
 
  private:
@@ -85,7 +85,8 @@ class AbmPece final : public Integrator, private SubStepper {
   double orderError(int j, double hs, const Eigen::VectorXd& phi_next) const;
   bool lowerOrder(const Estimates& e) const;
   void correctAndProject(Dae& dae, State& s, double t1, double hs);
-  void updateHistory(const State& s, const Estimates& e, double hs);
+  // Returns the next sub-step (s).
+  double updateHistory(const State& s, const Estimates& e, double hs);
   double norm(const Eigen::VectorXd& x) const;
   void checkTolerance(const State& s, double t);
 
@@ -113,7 +114,6 @@ class AbmPece final : public Integrator, private SubStepper {
   int valid_ = 1;                  // phi_1 .. phi_valid_ hold the history at t_n
   bool phase1_ = true;             // start-up: raise order, double step
   int failures_ = 0;               // rejections in a row
-  double h_next_ = 0.0;            // the sub-step the controller asks for next (s)
   Eigen::MatrixXd phi_;            // 2n x kCols: modified divided differences of y_dot at t_n
   Eigen::MatrixXd phis_;           // 2n x kCols: phi*_i = beta_i phi_i for the attempt
   std::array<double, kCols> psi_{};                  // psi_j(n) = t_n - t_{n-j}

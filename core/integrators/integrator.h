@@ -20,7 +20,7 @@ struct IntegratorOptions {
   double tolerance = 1e-8;      // Newton: correction of q_i relative to (scale_i + |q_i|)
   std::string linear_solver = "klu";
   int max_halvings = 6;         // step halvings before a step is declared failed
-  double rtol = 0.0, atol = 0.0;  // adaptive: error tolerances (integrators/step_control.h); 0 = fixed step
+  double rtol = 0.0, atol = 0.0;  // adaptive: error tolerances (step_control.h); 0: fixed step
   double initial_step = 0.0;    // adaptive: the first sub-step (s)
   double time_span = 0.0;       // adaptive: the run's length (s), the unit of error per unit step
                                 // (step_control.h); 0: each call's interval

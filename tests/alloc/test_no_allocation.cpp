@@ -12,6 +12,7 @@
 
 #include "analysis/initial_conditions.h"
 #include "support/fixture.h"
+#include "support/names.h"
 
 namespace {
 std::atomic<long> g_mallocs{0};
@@ -106,9 +107,8 @@ INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation,
                                            Case{"rk45", 1e-4}, Case{"hht", 1e-4},
                                            Case{"generalized-alpha", 1e-4}),
                          [](const auto& info) {
-                           std::string name = info.param.integrator;
-                           std::replace(name.begin(), name.end(), '-', '_');
-                           return name + (info.param.rtol > 0 ? "_adaptive" : "");
+                           return test::testName(info.param.integrator) +
+                                  (info.param.rtol > 0 ? "_adaptive" : "");
                          });
 
 }  // namespace

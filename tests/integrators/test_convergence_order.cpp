@@ -22,6 +22,7 @@
 
 #include "integrators/integrator.h"
 #include "support/fixture.h"
+#include "support/names.h"
 
 namespace flexmbd {
 namespace {
@@ -164,12 +165,7 @@ TEST_P(ConvergenceOrder, ObservedOrderByStepHalvingIsTheNominalOne) {
 
 INSTANTIATE_TEST_SUITE_P(Registered, ConvergenceOrder,
                          ::testing::Values("hht", "generalized-alpha", "abm-pece", "rk45"),
-                         [](const auto& info) {
-                           std::string s = info.param;
-                           for (char& c : s)
-                             if (c == '-') c = '_';
-                           return s;
-                         });
+                         [](const auto& info) { return test::testName(info.param); });
 
 }  // namespace
 }  // namespace flexmbd

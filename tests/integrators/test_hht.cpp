@@ -14,6 +14,7 @@
 #include "analysis/initial_conditions.h"
 #include "integrators/hht.h"
 #include "support/fixture.h"
+#include "support/names.h"
 #include "support/pendulum.h"
 
 namespace flexmbd {
@@ -275,12 +276,7 @@ TEST(HhtModifiedNewton, FewerFactorizationsAndTheAnswerOfFullNewton) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, HhtSchemes, ::testing::Values("hht", "generalized-alpha"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         [](const auto& info) { return test::testName(info.param); });
 
 }  // namespace
 }  // namespace flexmbd

@@ -12,6 +12,7 @@
 
 #include "math/euler.h"
 #include "support/fixture.h"
+#include "support/names.h"
 
 namespace flexmbd {
 namespace {
@@ -213,12 +214,7 @@ TEST(GeneralizedAlpha, RhoInfinitySetsTheNumericalDamping) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "rk45", "hht", "generalized-alpha"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         [](const auto& info) { return test::testName(info.param); });
 
 }  // namespace
 }  // namespace flexmbd

@@ -14,6 +14,7 @@
 
 #include "integrators/step_control.h"
 #include "support/fixture.h"
+#include "support/names.h"
 #include "support/pendulum.h"
 
 namespace flexmbd {
@@ -115,7 +116,8 @@ class NoDae final : public Dae {
   void massTimes(const Eigen::VectorXd&, Eigen::VectorXd&) override {}
   void constraintJacobianTimes(const Eigen::VectorXd&, Eigen::VectorXd&) override {}
   void constraintForces(const Eigen::VectorXd&, Eigen::VectorXd&) override {}
-  void assembleKkt(const Eigen::VectorXd&, const Eigen::VectorXd&, const KktCoefficients&) override {}
+  void assembleKkt(const Eigen::VectorXd&, const Eigen::VectorXd&,
+                   const KktCoefficients&) override {}
   const SparseMatrix& kkt() const override { return kkt_; }
   const Eigen::VectorXd& coordinateScale() const override { return z_; }
 
@@ -245,12 +247,7 @@ INSTANTIATE_TEST_SUITE_P(Registered, ToleranceProportionality,
                                            Proportionality{"generalized-alpha", 5},
                                            Proportionality{"abm-pece", 30},
                                            Proportionality{"rk45", 30}),
-                         [](const auto& info) {
-                           std::string s = info.param.integrator;
-                           for (char& c : s)
-                             if (c == '-') c = '_';
-                           return s;
-                         });
+                         [](const auto& info) { return test::testName(info.param.integrator); });
 
 }  // namespace
 }  // namespace flexmbd

@@ -107,23 +107,28 @@ double maxTipDifference(const std::vector<std::vector<double>>& a,
   return d;
 }
 
+// The pendulum's tip as a rigid beam and as a modal beam with no modes, both with `sets`
+// applied: their largest difference (m).
+double rigidAgainstNoModes(const std::vector<std::pair<std::string, std::string>>& sets) {
+  std::string rigid_json = pendulum(R"J({"type": "rigid"})J");
+  std::string modal_json = pendulum(R"J({"type": "modal", "modes": 0})J");
+  EXPECT_TRUE(io::applyOverrides(rigid_json, sets).empty());
+  EXPECT_TRUE(io::applyOverrides(modal_json, sets).empty());
+  RunResult r1, r2;
+  const auto rigid = test::runRows(rigid_json, r1);
+  const auto modal = test::runRows(modal_json, r2);
+  EXPECT_EQ(r2.status, "ok") << r2.error;
+  EXPECT_EQ(rigid.size(), modal.size());
+  return maxTipDifference(rigid, modal);
+}
+
 TEST(ModalScenes, WithoutModesTheModalBeamIsTheRigidBeam) {
   // Same mass, inertia and equations on the manifold p^T p_dot = 0. Under abm-pece, which
   // projects the velocities onto it, the two runs agree to round-off (measured 1e-15 m); under
   // index-3 HHT p^T p_dot drifts slightly and the two quadratic-velocity forms, which differ
   // by a multiple of that drift, part by about 1e-6 m over 2 s.
-  const std::vector<std::pair<std::string, std::string>> abm = {
-      {"solver.integrator", "\"abm-pece\""}, {"solver.step", "1e-4"}};
-  std::string rigid_json = pendulum(R"J({"type": "rigid"})J");
-  std::string modal_json = pendulum(R"J({"type": "modal", "modes": 0})J");
-  ASSERT_TRUE(io::applyOverrides(rigid_json, abm).empty());
-  ASSERT_TRUE(io::applyOverrides(modal_json, abm).empty());
-  RunResult r1, r2;
-  const auto rigid = test::runRows(rigid_json, r1);
-  const auto modal = test::runRows(modal_json, r2);
-  ASSERT_EQ(r2.status, "ok") << r2.error;
-  ASSERT_EQ(rigid.size(), modal.size());
-  EXPECT_LT(maxTipDifference(rigid, modal), 1e-9);
+  EXPECT_LT(rigidAgainstNoModes({{"solver.integrator", "\"abm-pece\""}, {"solver.step", "1e-4"}}),
+            1e-9);
 }
 
 TEST(ModalScenes, WithoutModesTheModalBeamConvergesToTheRigidBeamUnderTheImplicitIntegrators) {
@@ -136,17 +141,8 @@ TEST(ModalScenes, WithoutModesTheModalBeamConvergesToTheRigidBeamUnderTheImplici
   for (const char* integrator : {"hht", "generalized-alpha"}) {
     double last = 0;
     for (const char* h : {"2e-3", "1e-3", "5e-4"}) {
-      const std::vector<std::pair<std::string, std::string>> o = {
-          {"solver.integrator", std::string("\"") + integrator + "\""}, {"solver.step", h}};
-      std::string rigid_json = pendulum(R"J({"type": "rigid"})J");
-      std::string modal_json = pendulum(R"J({"type": "modal", "modes": 0})J");
-      ASSERT_TRUE(io::applyOverrides(rigid_json, o).empty());
-      ASSERT_TRUE(io::applyOverrides(modal_json, o).empty());
-      RunResult r1, r2;
-      const auto rigid = test::runRows(rigid_json, r1);
-      const auto modal = test::runRows(modal_json, r2);
-      ASSERT_EQ(r2.status, "ok") << r2.error;
-      const double d = maxTipDifference(rigid, modal);
+      const double d = rigidAgainstNoModes(
+          {{"solver.integrator", std::string("\"") + integrator + "\""}, {"solver.step", h}});
       if (last > 0) EXPECT_NEAR(last / d, 4.0, 0.4) << integrator << " h = " << h;
       last = d;
     }
