@@ -8,16 +8,11 @@
 #include "analysis/stiffest_mode.h"
 #include "analysis/static_equilibrium.h"
 #include "model/compile.h"
+#include "util/cpu_clock.h"
 
 namespace flexmbd {
 
 namespace {
-
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 // No applied forces or torques, no prescribed motion, no dampers: the total energy (kinetic,
 // gravity, springs, strain) is a constant of the exact motion.

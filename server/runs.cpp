@@ -1,7 +1,5 @@
 #include "runs.h"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -9,16 +7,11 @@
 #include "io/model_io.h"
 #include "scene.h"
 #include "simulation.h"
+#include "util/cpu_clock.h"
 
 namespace flexmbd::server {
 
 namespace {
-
-double threadCpu() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 bool isFinal(const std::string& s) { return s == "done" || s == "failed" || s == "cancelled"; }
 
@@ -109,7 +102,7 @@ void Run::execute() {
     sim = std::move(sim_);
   }
   ++version_;
-  const double cpu0 = threadCpu();
+  const double cpu0 = threadCpuSeconds();
   const double h = sim->model().solver.step;
   std::string bytes;
   std::uint32_t index = 0;
@@ -122,7 +115,7 @@ void Run::execute() {
       rows_.insert(rows_.end(), values.begin(), values.end());
       st_.t = t;
       st_.steps = h > 0 ? std::lround(t / h) : 0;
-      st_.cpu_s = threadCpu() - cpu0;
+      st_.cpu_s = threadCpuSeconds() - cpu0;
       latest_ = f;
       if (frame_bytes_ + f.bytes->size() <= max_frame_bytes_) {
         frame_bytes_ += f.bytes->size();
@@ -137,7 +130,7 @@ void Run::execute() {
     std::lock_guard<std::mutex> lock(m_);
     st_.t = t;
     st_.steps = steps;
-    st_.cpu_s = threadCpu() - cpu0;
+    st_.cpu_s = threadCpuSeconds() - cpu0;
   };
   RunResult r;
   try {
