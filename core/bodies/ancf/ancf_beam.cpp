@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "bodies/ancf/hermite.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd {
 
@@ -15,10 +16,8 @@ const int kCentre[4] = {0, 1, 4, 5};  // nodal vectors of the centreline: r1, r1
 // (linear).
 ElementAssembly<BeamElement, 8> AncfBeam::assemble(const BeamData& d) {
   const double L = (d.to - d.from).norm() / d.elements;
-  static const double x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
-                              0.9305681557970263};
-  static const double w[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
-                              0.1739274225687269};
+  double x[4], w[4];
+  gauss::onUnit(4, x, w);
   Eigen::Matrix<double, 8, 8> m = Eigen::Matrix<double, 8, 8>::Zero();
   Eigen::Matrix<double, 8, 1> gravity = Eigen::Matrix<double, 8, 1>::Zero();
   for (int g = 0; g < 4; ++g) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "bodies/ancf/hermite.h"
+#include "math/gauss_legendre.h"
 #include "math/euler.h"
 
 namespace flexmbd {
@@ -11,10 +12,8 @@ namespace flexmbd {
 // Constant mass and gravity integrals by 4-point Gauss (exact: degree 6 and 3).
 ElementAssembly<CableElement, 4> AncfCable::assemble(const CableData& d) {
   const double L = (d.to - d.from).norm() / d.elements;
-  static const double x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
-                              0.9305681557970263};
-  static const double w[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
-                              0.1739274225687269};
+  double x[4], w[4];
+  gauss::onUnit(4, x, w);
   Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
   Eigen::Vector4d gravity = Eigen::Vector4d::Zero();
   for (int g = 0; g < 4; ++g) {

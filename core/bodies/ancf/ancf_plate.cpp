@@ -4,16 +4,15 @@
 #include <stdexcept>
 
 #include "bodies/ancf/adini.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd {
 
 // Mass and gravity by 4 x 4 Gauss (exact for the Adini products); element coordinates:
 // corners (i, j), (i+1, j), (i+1, j+1), (i, j+1), 12 each.
 ElementAssembly<PlateElement, 16> AncfPlate::assemble(const PlateData& d) {
-  static const double p[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                              0.8611363115940526};
-  static const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                              0.3478548451374538};
+  const auto& p = gauss::kPoints[4];
+  const auto& w = gauss::kWeights[4];
   const double dx = d.u.norm() / d.nu, dy = d.v.norm() / d.nv, t = d.thickness;
   Eigen::Matrix<double, 16, 16> m = Eigen::Matrix<double, 16, 16>::Zero();
   Eigen::Matrix<double, 16, 1> gravity = Eigen::Matrix<double, 16, 1>::Zero();

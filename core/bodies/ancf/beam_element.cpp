@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "bodies/ancf/hermite.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd {
 
@@ -10,25 +11,14 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-// Gauss-Legendre points and weights on [0, 1] for n = 2..5;
-// n = 0: the two end points (Lobatto / trapezoid), where the directors are nodal values.
-void gauss(int n, double* x, double* w) {
+// Quadrature on [0, 1]: the n-point Gauss-Legendre rule, or for n = 0 the two end points
+// (Lobatto / trapezoid), where the directors are nodal values.
+void quadrature(int n, double* x, double* w) {
   if (n == 0) {
     x[0] = 0, x[1] = 1, w[0] = w[1] = 0.5;
     return;
   }
-  static const double p[6][5] = {{}, {}, {-0.5773502691896258, 0.5773502691896258},
-                                 {-0.7745966692414834, 0.0, 0.7745966692414834},
-                                 {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526},
-                                 {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640}};
-  static const double q[6][5] = {{}, {}, {1.0, 1.0},
-                                 {0.5555555555555556, 0.8888888888888888, 0.5555555555555556},
-                                 {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538},
-                                 {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665, 0.2369268850561891}};
-  for (int i = 0; i < n; ++i) {
-    x[i] = 0.5 * (p[n][i] + 1);
-    w[i] = 0.5 * q[n][i];
-  }
+  gauss::onUnit(n, x, w);
 }
 
 // Nodal vector indices: node 1 = r 0, r_x 1, r_y 2, r_z 3; node 2 = 4..7.
@@ -56,7 +46,7 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
   double x[5], w[5];
   // Adds the term c_0 u_0.v_0 (+ c_1 u_1.v_1) + s0 at each of n Gauss points.
   auto add = [&](int n, double k, double s0, auto&& fill) {
-    gauss(n, x, w);
+    quadrature(n, x, w);
     for (int g = 0; g < (n == 0 ? 2 : n); ++g) {
       const Interp f = interpolation(x[g], L);
       Term t;
@@ -73,7 +63,7 @@ BeamElement::BeamElement(double L, const BeamSection& sec) : L_(L) {
   add(5, sec.EA, -0.5, [&](const Interp& f, Term& t) { copy(f.rx, t.a[0], 0.5), copy(f.rx, t.b[0]); });
   // Curvatures r_xx . d / (|d| |r_x|) (curvature_term.h) at 4 Gauss points: towards the
   // width d1 (E Iz) and towards d2 (E Iy).
-  gauss(4, x, w);
+  quadrature(4, x, w);
   for (int g = 0; g < 4; ++g) {
     const Interp f = interpolation(x[g], L);
     for (int c = 0; c < 2; ++c) {

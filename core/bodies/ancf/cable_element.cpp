@@ -1,6 +1,7 @@
 #include "bodies/ancf/cable_element.h"
 
 #include "bodies/ancf/hermite.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd {
 
@@ -8,24 +9,6 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
-
-// Gauss-Legendre points on [0, 1] and weights (summing to 1).
-void gauss(int n, double* x, double* w) {
-  static const double p4[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                               0.8611363115940526};
-  static const double w4[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                               0.3478548451374538};
-  static const double p5[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                               0.5384693101056831, 0.9061798459386640};
-  static const double w5[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                               0.4786286704993665, 0.2369268850561891};
-  const double* p = n == 4 ? p4 : p5;
-  const double* ww = n == 4 ? w4 : w5;
-  for (int i = 0; i < n; ++i) {
-    x[i] = 0.5 * (p[i] + 1);
-    w[i] = 0.5 * ww[i];
-  }
-}
 
 // The 3-vector sum_i s[i] e_i over the element's four nodal vectors.
 Vec3 combine(const double s[4], const Vec12& e) {
@@ -65,12 +48,12 @@ Curvature curvature(const Vec3& a, const Vec3& b, bool hessian) {
 
 CableElement::CableElement(double L, double EA, double EI) : L_(L), EA_(EA), EI_(EI) {
   double x[5], w[5], dummy[4];
-  gauss(kAxial, x, w);
+  gauss::onUnit(kAxial, x, w);
   for (int g = 0; g < kAxial; ++g) {
     wa_[g] = w[g] * L;
     hermite::firstDerivatives(x[g], L, da_[g]);
   }
-  gauss(kBending, x, w);
+  gauss::onUnit(kBending, x, w);
   for (int g = 0; g < kBending; ++g) {
     wb_[g] = w[g] * L;
     hermite::firstDerivatives(x[g], L, db_[g]);

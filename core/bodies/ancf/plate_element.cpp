@@ -1,6 +1,7 @@
 #include "bodies/ancf/plate_element.h"
 
 #include "bodies/ancf/adini.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd {
 
@@ -8,8 +9,8 @@ PlateElement::PlateElement(double dx, double dy, double t, double E, double nu) 
   using Term = StrainKernel<16>::Term;
   const double a = dx / 2, b = dy / 2, G = E / (2 * (1 + nu));
   const double C = E * t / (1 - nu * nu), D = E * t * t * t / (12 * (1 - nu * nu));
-  static const double gp[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
-  static const double gw[3] = {0.5555555555555556, 0.8888888888888888, 0.5555555555555556};
+  const auto& gp = gauss::kPoints[3];
+  const auto& gw = gauss::kWeights[3];
   // Area element dA = a b dxi deta.
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {

@@ -13,6 +13,7 @@
 
 #include "bodies/ancf/hermite.h"
 #include "bodies/modal/eigen_modes.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd {
 namespace {
@@ -29,10 +30,10 @@ constexpr double kMergeTol = 1e-9;  // nodes closer than this (in s = x / L + 1/
 constexpr double kSlack = 1e-12;    // tolerance on s outside [0, 1]
 
 // 4-point Gauss-Legendre rule on xi in [0, 1] (exact for polynomials of degree 7).
-constexpr double kGaussXi[4] = {0.5 - 0.5 * 0.8611363115940526, 0.5 - 0.5 * 0.3399810435848563,
-                                0.5 + 0.5 * 0.3399810435848563, 0.5 + 0.5 * 0.8611363115940526};
-constexpr double kGaussW[4] = {0.5 * 0.3478548451374538, 0.5 * 0.6521451548625461,
-                               0.5 * 0.6521451548625461, 0.5 * 0.3478548451374538};
+constexpr double unitPoint(int i) { return 0.5 * (gauss::kPoints[4][i] + 1); }
+constexpr double kGaussXi[4] = {unitPoint(0), unitPoint(1), unitPoint(2), unitPoint(3)};
+constexpr double kGaussW[4] = {0.5 * gauss::kWeights[4][0], 0.5 * gauss::kWeights[4][1],
+                               0.5 * gauss::kWeights[4][2], 0.5 * gauss::kWeights[4][3]};
 
 // Axis displacement (rows 0-2) and section rotation (rows 3-5) at xi of an element of length
 // Le, from its 12 dofs [node a (ux uy uz tx ty tz), node b]: v, w cubic Hermite with

@@ -12,6 +12,7 @@
 
 #include "bodies/ancf/adini.h"
 #include "bodies/modal/eigen_modes.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd {
 namespace {
@@ -30,10 +31,8 @@ constexpr double kDrillFrequencyRatio = 10;
 constexpr double kRigidTolerance = 1e-4;
 
 // 4-point Gauss-Legendre on [-1, 1], exact to degree 7 (ACM products reach degree 6).
-constexpr double kGaussX[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                               0.8611363115940526};
-constexpr double kGaussW[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                               0.3478548451374538};
+constexpr const double (&kGaussX)[5] = gauss::kPoints[4];
+constexpr const double (&kGaussW)[5] = gauss::kWeights[4];
 
 // The uniform grid: nu x nv elements of half-sides hx, hy; corners c as in adini.h.
 struct Grid {
