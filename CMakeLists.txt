@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# Debian packages only (see README.md / .ci/install-deps).
+# Debian packages only (see README.md; scripts/install-deps installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
@@ -30,7 +30,7 @@ target_link_libraries(flexmbd_core PUBLIC Eigen3::Eigen PkgConfig::MUPARSER ${SU
                       Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(flexmbd_core PRIVATE -Wall -Wextra)
 
-# server/: a library (the CLI, the models folder, later REST and streaming) that tests link
+# server/: a library (the CLI, the models folder, REST, streaming, runs) that tests link
 # too, and the flexmbd executable (main.cpp).
 file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/server/*.cpp)
 list(FILTER SERVER_SOURCES EXCLUDE REGEX "/main\\.cpp$")

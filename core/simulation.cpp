@@ -163,9 +163,9 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
     io.time_span = so.t_end;
   }
   std::unique_ptr<Integrator> integrator = makeIntegrator(so.integrator, io);
-  // An adaptive integrator (rtol given, and the integrator supports it) is called once per
-  // output step and chooses its own sub-steps, starting from `step`; the others take the fixed
-  // step, adjusted so that an integer number of steps ends at t_end.
+  // With rtol (every registered integrator controls its error) the integrator is called once
+  // per output step and chooses its own sub-steps, starting from `step`; without, it takes
+  // the fixed step, adjusted so that an integer number of steps ends at t_end.
   const bool adaptive = integrator->adaptive();
   const double out_step = so.output_step.value_or(so.step);
   const double outer = adaptive ? std::max(out_step, so.step) : so.step;
@@ -178,9 +178,6 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
     r.warnings.push_back("output_step rounded to a multiple of the step: " +
                          std::to_string(r.output_step) + " s");
 
-  if (so.rtol && !adaptive)
-    r.warnings.push_back("solver.rtol/atol ignored: '" + so.integrator +
-                         "' integrates with a fixed step");
   if (so.atol && !so.rtol)
     r.warnings.push_back("solver.atol ignored without solver.rtol: the step is fixed");
   for (const spec::Body& b : model_.bodies)

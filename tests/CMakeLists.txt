@@ -1,7 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# tests/ mirrors core/: one test file per source file, all in one binary.
+# tests/ mirrors the folders of core/ and server/, all in one binary. A test file is named
+# after the source it tests (test_<source>.cpp); where sources only work together, one file
+# tests them through their public face: an element kernel through its body
+# (bodies/ancf/test_ancf_*.cpp), a joint's constraint rows through the joints
+# (constraints/test_joints.cpp), the force types in forces/test_forces.cpp, the reader's
+# helpers through io/test_model_io*.cpp, streaming's scene through server/test_stream.cpp.
+# Whole scenes against references are at the top (test_models.cpp, test_andrews_squeezer.cpp)
+# and under extremes/; tests/support holds the shared fixtures.
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER TEST_SOURCES EXCLUDE REGEX "/alloc/")
 add_executable(flexmbd_tests ${TEST_SOURCES})

@@ -39,7 +39,7 @@ struct IntegratorTraits {
 
 struct IntegratorStats {
   long steps = 0;              // accepted steps (sub-steps included)
-  long rejected = 0;           // attempts thrown away (Newton failure)
+  long rejected = 0;           // attempts thrown away (error above the tolerance, or Newton failure)
   long newton_iterations = 0;
   long factorizations = 0;
   long evaluations = 0;        // Dae::evaluate calls

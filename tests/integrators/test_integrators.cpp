@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "integrators/integrator.h"
 #include "math/euler.h"
 #include "support/fixture.h"
 #include "support/names.h"
@@ -92,15 +93,18 @@ TEST_P(EveryIntegrator, DoublePendulumConservesEnergyAndConstraints) {
     c_vel = std::max(c_vel, r[8]);
   }
   EXPECT_GT(k_max, 10.0);  // it did swing (about 19 J of potential energy released)
-  EXPECT_LT(e_max / k_max, GetParam() == "abm-pece" ? 1e-5 : 1e-2);
+  // The explicit integrators (order 4 and 5, no numerical damping) keep the invariants to
+  // their truncation error; the implicit ones lose energy to alpha's damping.
+  const bool dissipative = integratorTraits(GetParam())->implicit;
+  EXPECT_LT(e_max / k_max, dissipative ? 1e-2 : 1e-5);
   EXPECT_LT(c_pos, 1e-7);
-  EXPECT_LT(c_vel, GetParam() == "abm-pece" ? 1e-7 : 1e-3);
+  EXPECT_LT(c_vel, dissipative ? 1e-3 : 1e-7);
 }
 
 TEST_P(EveryIntegrator, FreeSpinningBodyConservesAngularMomentum) {
   // Reference: torque-free rigid body: world angular momentum and kinetic energy are exact
-  // invariants; spin mostly about the major axis with a wobble. HHT (alpha = -0.05) damps
-  // them slowly (first order in h); ABM keeps them to its truncation error.
+  // invariants; spin mostly about the major axis with a wobble. The implicit integrators
+  // (alpha = -0.05) damp them slowly; ABM and RK45 keep them to their truncation error.
   const std::string json = R"({
     "gravity": [0, 0, 0],
     "bodies": [{"name": "top", "type": "rigid", "mass": 2.0, "inertia": [0.1, 0.2, 0.3],
@@ -127,8 +131,9 @@ TEST_P(EveryIntegrator, FreeSpinningBodyConservesAngularMomentum) {
     dn = std::max(dn, std::abs(norm[i] - 1));
     de = std::max(de, std::abs(energy[i] - energy[0]) / energy[0]);
   }
-  EXPECT_LT(dH, GetParam() == "abm-pece" ? 1e-6 : 1e-2);
-  EXPECT_LT(de, GetParam() == "abm-pece" ? 1e-6 : 1e-2);
+  const bool dissipative = integratorTraits(GetParam())->implicit;
+  EXPECT_LT(dH, dissipative ? 1e-2 : 1e-6);
+  EXPECT_LT(de, dissipative ? 1e-2 : 1e-6);
   EXPECT_LT(dn, 1e-8);
 }
 
