@@ -1,40 +1,17 @@
 // The seed's predictor-corrector: Adams-Bashforth predictor, Adams-Moulton corrector,
 // evaluated as P-E-C-E on y = (q, v), y_dot = (v, a) with a from Eq. (9) (Haug 1989, ch. 7).
-//   - Fixed (no rtol): 4th-order Adams-Bashforth predictor, 4th-order (3-step) Adams-Moulton
-//     corrector, on the step h of every call; started with classical RK4 steps.
-//   - Adaptive (rtol > 0): variable step, variable order, after Shampine & Gordon (1975,
-//     "Computer solution of ODEs", ch. 5-7: DE/STEP, the code DADS uses). At order k the
-//     predictor is the k-step Adams-Bashforth formula (order k) and the corrector the k-step
-//     Adams-Moulton formula (order k + 1: local extrapolation), both with variable-step
-//     coefficients from modified divided differences phi_i of y_dot (Krogh's form).
-//     Orders k in {1, 2, 3, 6, 7} only: these PECE pairs (AB k - AM k+1) have a stability
-//     interval on the imaginary axis (stability ordinate about 1.2, 1.2, 0.5, 0.4 at k = 2, 3,
-//     6, 7; none at k = 1, 4, 5, 8, 9, 12: Ghrist, Fornberg & Reeger, BIT 55, 2015). Undamped
-//     stiff modes of flexible bodies sit near that axis; at k = 4, 5 they grow by ~1e-3 per
-//     step, too slowly for the error estimate to see (measured: flexible-slider-crank.json
-//     blew up at rtol 1e-4 with k <= 5). Order 1 (Heun, also without) only starts.
-//     Local error estimate: the difference between the order k and order k + 1 correctors,
-//     hs |g_k - g_k+1| |d|, d = f(y_p) - (predicted y_dot) = phi_k+1 of the prediction;
-//     in the shared error norm over q and v (step_control.h), weighted from the step's start.
-//     A sub-step is accepted when the estimate is <= 1.
-//     Order control: constant-step errors hs sigma_j+1 |gamma*_j| |phi_j+1| (S&G's ERK) at
-//     this level and the neighbouring ones; down a level when the lower ones would have done no
-//     worse (S&G), else to the level whose error allows the longest next step. Start: order
-//     1 from `initial_step`, doubling the step and moving up a level on every success until
-//     the first failure, order decrease or the top (S&G's phase 1).
-//     Step control: double when the error at the chosen order is below 0.5 / 2^(k+1), keep
-//     when below 0.5, else shrink by (0.5 / err)^(1/(k+1)) in [0.5, 0.9]; a rejected sub-step
-//     (counted) shrinks by 0.9 err^(-1/(k+1)) in [0.1, 0.5], at order 1 from the third
-//     failure in a row. The shared stepper covers each call with equal sub-steps that land on
-//     its end. Step and history carry over between calls (a state changed from outside
-//     between calls restarts at order 1).
-//     A tolerance below double precision, and the stepper's smallest sub-step (non-finite
-//     accelerations that no step reduction cures among the reasons), fail the step.
-// Constraint stabilization (both modes): coordinate projection after every accepted step
-// (mass-orthogonal, on the KKT matrix already factored at the prediction). Chosen over
-// Baumgarte because it needs no tuning parameters, holds Phi and Phi_q v + Phi_t at the
-// projection tolerance for arbitrarily long runs, and does not add artificial stiffness to the
-// ODE the explicit predictor integrates.
+// The methods, their stability and why these choices: docs/design.md, "Integrators".
+//   - Fixed (no rtol): AB4 predictor, 3-step AM4 corrector on the step h of every call; the
+//     first three steps are classical RK4.
+//   - Adaptive (rtol > 0): variable step and order after Shampine & Gordon (1975, DE/STEP):
+//     k-step AB predictor, k-step AM corrector (local extrapolation), orders kOrders only
+//     (the PECE pairs with a stability interval on the imaginary axis). A sub-step is
+//     accepted when its estimate (the difference of the order k and k + 1 correctors, in the
+//     shared norm of step_control.h) is at most 1; the shared stepper lands on each call's end.
+//     Step and history carry over between calls; a state changed from outside restarts.
+//     A tolerance below double precision fails the step (StepFailure).
+// Both modes project q and then v onto the constraints after every accepted step
+// (mass-orthogonal, on the KKT matrix): no Baumgarte parameters, no drift.
 #pragma once
 
 #include <array>
