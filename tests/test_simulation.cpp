@@ -1,6 +1,7 @@
 // The run facade: failures say why and when and keep the rows computed so far; cancel stops.
 #include <gtest/gtest.h>
 
+#include "integrators/integrator.h"
 #include "support/fixture.h"
 
 namespace flexmbd {
@@ -76,11 +77,17 @@ TEST(Simulation, OutputStepAndStepAreHonoured) {
   EXPECT_EQ(r.stats.steps, 504);  // 500 steps, the first as 5 HHT soft-start pieces
 }
 
-TEST(Simulation, EveryIntegratorTheFormatNamesIsAvailable) {
-  for (const char* name : {"abm-pece", "rk45", "hht", "generalized-alpha"}) {
+TEST(Simulation, EveryRegisteredIntegratorIsAcceptedByTheFormatAndRuns) {
+  // The seed's two (abm-pece, hht) and the two the format documents besides them must stay.
+  for (const char* name : {"abm-pece", "hht", "rk45", "generalized-alpha"})
+    EXPECT_NE(integratorTraits(name), nullptr) << name;
+  for (const std::string& name : registeredIntegrators()) {
     std::string json = test::readModel("pendulum.json");
-    ASSERT_TRUE(io::applyOverrides(json, {{"solver.integrator", std::string("\"") + name + "\""}}).empty());
-    EXPECT_NO_THROW(test::build(json)) << name;
+    ASSERT_TRUE(io::applyOverrides(json, {{"solver.integrator", "\"" + name + "\""},
+                                          {"solver.t_end", "0.05"}})
+                    .empty());
+    auto sim = test::build(json);
+    EXPECT_EQ(sim->run([](double, const std::vector<double>&) {}).status, "ok") << name;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "assembly/dae.h"
 #include "linalg/kkt_solver.h"
@@ -68,8 +69,9 @@ class Integrator {
 
 // Throws std::invalid_argument for an unknown name (message lists the known ones).
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const IntegratorOptions& o);
-// Names of the registered integrators, comma separated.
+// Names of the registered integrators, comma separated, and as a list (registry order).
 const char* integratorNames();
+const std::vector<std::string>& registeredIntegrators();
 // The traits of a registered integrator; nullptr for an unknown name.
 const IntegratorTraits* integratorTraits(const std::string& name);
 

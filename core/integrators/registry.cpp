@@ -9,7 +9,7 @@ namespace flexmbd {
 
 namespace {
 
-// The one list of integrators: traits and a factory each.
+// The one list of integrators: traits and a factory each (the order the format lists them).
 struct Entry {
   const IntegratorTraits* traits;
   std::unique_ptr<Integrator> (*make)(const IntegratorOptions&);
@@ -19,11 +19,11 @@ const Entry kIntegrators[] = {
     {&AbmPece::kTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
        return std::make_unique<AbmPece>(o);
      }},
-    {&Rk45::kTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
-       return std::make_unique<Rk45>(o);
-     }},
     {&Hht::kHhtTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
        return std::make_unique<Hht>(o, Hht::Scheme::Hht);
+     }},
+    {&Rk45::kTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
+       return std::make_unique<Rk45>(o);
      }},
     {&Hht::kGeneralizedAlphaTraits, [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
        return std::make_unique<Hht>(o, Hht::Scheme::GeneralizedAlpha);
@@ -39,6 +39,15 @@ const char* integratorNames() {
     return s;
   }();
   return names.c_str();
+}
+
+const std::vector<std::string>& registeredIntegrators() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const Entry& e : kIntegrators) v.emplace_back(e.traits->name);
+    return v;
+  }();
+  return names;
 }
 
 const IntegratorTraits* integratorTraits(const std::string& name) {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "integrators/integrator.h"
 #include "io/model_io_tables.h"
 
 namespace flexmbd::io {
@@ -33,7 +34,7 @@ const Table<spec::Solver>& solverTable() {
   static const Table<Solver> table{
       choice("analysis", &Solver::analysis, {"dynamic", "static"}),
       number("t_end", &Solver::t_end, positive()),
-      choice("integrator", &Solver::integrator, {"abm-pece", "hht", "rk45", "generalized-alpha"}),
+      choice("integrator", &Solver::integrator, registeredIntegrators()),
       number("step", &Solver::step, positive()),
       number("rtol", &Solver::rtol, positive()),
       number("atol", &Solver::atol, positive()),

@@ -9,6 +9,8 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "analysis/initial_conditions.h"
 #include "support/fixture.h"
@@ -77,9 +79,17 @@ const char* kEverything = R"J({
 })J";
 
 struct Case {
-  const char* integrator;
+  std::string integrator;
   double rtol;  // 0: fixed step; else adaptive (sub-steps, error norm, the shared stepper)
 };
+
+// Every registered integrator at a fixed step and adaptive.
+std::vector<Case> everyIntegratorFixedAndAdaptive() {
+  std::vector<Case> cases;
+  for (double rtol : {0.0, 1e-4})
+    for (const std::string& name : registeredIntegrators()) cases.push_back({name, rtol});
+  return cases;
+}
 
 class NoAllocation : public ::testing::TestWithParam<Case> {};
 
@@ -102,10 +112,7 @@ TEST_P(NoAllocation, StepsDoNotAllocate) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation,
-                         ::testing::Values(Case{"abm-pece", 0}, Case{"rk45", 0}, Case{"hht", 0},
-                                           Case{"generalized-alpha", 0}, Case{"abm-pece", 1e-4},
-                                           Case{"rk45", 1e-4}, Case{"hht", 1e-4},
-                                           Case{"generalized-alpha", 1e-4}),
+                         ::testing::ValuesIn(everyIntegratorFixedAndAdaptive()),
                          [](const auto& info) {
                            return test::testName(info.param.integrator) +
                                   (info.param.rtol > 0 ? "_adaptive" : "");

@@ -164,7 +164,7 @@ TEST_P(ConvergenceOrder, ObservedOrderByStepHalvingIsTheNominalOne) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered, ConvergenceOrder,
-                         ::testing::Values("hht", "generalized-alpha", "abm-pece", "rk45"),
+                         ::testing::ValuesIn(registeredIntegrators()),
                          [](const auto& info) { return test::testName(info.param); });
 
 }  // namespace

@@ -218,7 +218,7 @@ TEST(GeneralizedAlpha, RhoInfinitySetsTheNumericalDamping) {
   EXPECT_LT(late("0"), late("0.818") / 10);
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::Values("abm-pece", "rk45", "hht", "generalized-alpha"),
+INSTANTIATE_TEST_SUITE_P(Registered, EveryIntegrator, ::testing::ValuesIn(registeredIntegrators()),
                          [](const auto& info) { return test::testName(info.param); });
 
 }  // namespace
