@@ -7,6 +7,7 @@
 #include "analysis/initial_conditions.h"
 #include "analysis/stiffest_mode.h"
 #include "analysis/static_equilibrium.h"
+#include "bodies/registry.h"
 #include "model/compile.h"
 #include "util/cpu_clock.h"
 
@@ -184,10 +185,8 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
   if (so.atol && !so.rtol)
     r.warnings.push_back("solver.atol ignored without solver.rtol: the step is fixed");
   for (const spec::Body& b : model_.bodies)
-    if (b.formulation.type == "modal" && b.formulation.geometric_stiffening &&
-        b.type == spec::BodyType::Plate)
-      r.warnings.push_back(b.path + ".formulation.geometric_stiffening: beams only, the modal "
-                           "plate stays linear");
+    if (const FormulationDescriptor* f = formulationOf(b); f && f->warnings)
+      f->warnings(b, r.warnings);
 
   // Consistent initial conditions and the first row.
   state_.t = 0.0;

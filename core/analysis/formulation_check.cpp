@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "bodies/modal/modal_body.h"
 #include "bodies/registry.h"
 #include "math/euler.h"
 
@@ -41,11 +40,12 @@ FormulationCheck::FormulationCheck(const spec::Model& model, const MultibodySyst
     if (b.type == spec::BodyType::Rigid) continue;
     const int index = system.bodyIndex(b.name);
     if (index < 0) continue;
+    const FormulationDescriptor* f = formulationOf(b);
+    if (!f) continue;
     Watched w;
     w.body = index;
     w.path = b.path;
-    if (b.formulation.type == "modal") {
-      if (!dynamic_cast<const ModalBody*>(system.bodies()[index].get())) continue;
+    if (f->deflection_check == DeflectionCheck::LinearModes) {
       w.modal = true;
       if (b.type == spec::BodyType::Beam) {
         std::vector<double> at;  // fractions s of the joints on this beam
@@ -62,7 +62,8 @@ FormulationCheck::FormulationCheck(const spec::Model& model, const MultibodySyst
                    : sec.shape == "circle"  ? sec.diameter
                                             : std::sqrt(12 * std::min(sec.Iy, sec.Iz) / std::max(sec.area, 1e-300));
       }
-    } else if (b.formulation.type == "rigid" && b.type == spec::BodyType::Beam) {
+    } else if (f->deflection_check == DeflectionCheck::RigidBending &&
+               b.type == spec::BodyType::Beam) {
       double A, Iy, Iz;
       sectionProperties(b.section, A, Iy, Iz);
       w.rhoA = b.material.density * A;
@@ -72,7 +73,7 @@ FormulationCheck::FormulationCheck(const spec::Model& model, const MultibodySyst
       continue;
     }
     watched_.push_back(w);
-    results_.push_back({b.name, w.modal ? "modal" : "rigid", 0.0, length(b), 0.0});
+    results_.push_back({b.name, f->name, 0.0, length(b), 0.0});
   }
 }
 
@@ -83,13 +84,9 @@ void FormulationCheck::sample(const State& s) {
     const int o = body.offset();
     double d = 0.0;
     if (w.modal) {
-      // The FE nodes' elastic displacement Phi a (body axes), a = q[7 ..].
-      const auto& modal = static_cast<const ModalBody&>(body);
-      const auto a = s.q.segment(o + 7, modal.modes());
-      for (const ModalPoint& node : modal.basis().nodes) {
-        const Vec3 u(node.Phi.row(0).dot(a), node.Phi.row(1).dot(a), node.Phi.row(2).dot(a));
-        d = std::max(d, u.norm());
-      }
+      // The formulation's largest elastic displacement.
+      const FormulationDescriptor* f = findFormulation(results_[i].formulation);
+      d = f->elastic_deflection(body, s.q.segment(o, body.size()));
     } else {
       // Rigid: the frame's rotation, angular velocity and acceleration from the Euler
       // parameters (omega = 2 E p_dot, alpha = 2 E p_ddot), points at the ends and middle.

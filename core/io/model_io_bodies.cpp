@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bodies/registry.h"
 #include "io/model_io_tables.h"
 
 namespace flexmbd::io::detail {
@@ -298,29 +299,50 @@ const Table<spec::Damping>& dampingTable() {
   return table;
 }
 
+namespace {
+
+// The type (a formulation that applies to bodies of type `t`) and, of `keys`, those that some
+// of these formulations read (bodies/registry.h), in the order of `keys`.
+Table<spec::Formulation> formulationTable(spec::BodyType t, Table<spec::Formulation> keys) {
+  Table<spec::Formulation> table{
+      choice("type", &spec::Formulation::type, formulationNames(t), kRequired)};
+  for (auto& field : keys) {
+    for (const FormulationDescriptor* f : formulations())
+      if (f->reads(t, field.info.key)) {
+        table.push_back(std::move(field));
+        break;
+      }
+  }
+  return table;
+}
+
+}  // namespace
+
 const Table<spec::Formulation>& beamFormulationTable() {
   using spec::Formulation;
-  static const Table<Formulation> table{
-      choice("type", &Formulation::type, {"rigid", "modal", "ancf-beam", "ancf-cable"}, kRequired),
-      integer("elements", &Formulation::elements, atLeast(1)),
-      integer("modes", &Formulation::modes, nonNegative()),
-      integer("fe_elements", &Formulation::fe_elements, atLeast(1)),
-      choice("mode_set", &Formulation::mode_set, {"free", "craig-bampton"}),
-      boolean("geometric_stiffening", &Formulation::geometric_stiffening),
-      text("modes_file", &Formulation::modes_file, kOptional, false),
-  };
+  static const Table<Formulation> table = formulationTable(
+      spec::BodyType::Beam,
+      {
+          integer("elements", &Formulation::elements, atLeast(1)),
+          integer("modes", &Formulation::modes, nonNegative()),
+          integer("fe_elements", &Formulation::fe_elements, atLeast(1)),
+          choice("mode_set", &Formulation::mode_set, {"free", "craig-bampton"}),
+          boolean("geometric_stiffening", &Formulation::geometric_stiffening),
+          text("modes_file", &Formulation::modes_file, kOptional, false),
+      });
   return table;
 }
 
 const Table<spec::Formulation>& plateFormulationTable() {
   using spec::Formulation;
-  static const Table<Formulation> table{
-      choice("type", &Formulation::type, {"rigid", "modal", "ancf-plate"}, kRequired),
-      intPair("elements", &Formulation::elements_uv, atLeast(1)),
-      intPair("fe_elements", &Formulation::fe_elements_uv, atLeast(1)),
-      integer("modes", &Formulation::modes, nonNegative()),
-      choice("mode_set", &Formulation::mode_set, {"free", "craig-bampton"}),
-  };
+  static const Table<Formulation> table = formulationTable(
+      spec::BodyType::Plate,
+      {
+          intPair("elements", &Formulation::elements_uv, atLeast(1)),
+          intPair("fe_elements", &Formulation::fe_elements_uv, atLeast(1)),
+          integer("modes", &Formulation::modes, nonNegative()),
+          choice("mode_set", &Formulation::mode_set, {"free", "craig-bampton"}),
+      });
   return table;
 }
 

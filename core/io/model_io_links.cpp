@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "bodies/registry.h"
 #include "io/model_io_tables.h"
 
 namespace flexmbd::io::detail {
@@ -151,10 +152,10 @@ const Kinds<Sensor>& sensorKinds() {
 
 namespace {
 
-// True for a body with a frame of reference: rigid, or a rigid or modal beam or plate.
+// True for a body with a frame of reference (its formulation's descriptor says).
 bool hasFrame(const spec::Body& b) {
-  return b.type == spec::BodyType::Rigid || b.formulation.type == "rigid" ||
-         b.formulation.type == "modal";
+  const FormulationDescriptor* f = formulationOf(b);
+  return f && f->has_frame;
 }
 
 // What references are checked against: declared bodies and joints.

@@ -1,6 +1,7 @@
 // The model format as JSON (model_schema.h), built from the parser's definition tables.
 #include "io/model_schema.h"
 
+#include "bodies/registry.h"
 #include "io/model_io_tables.h"
 
 namespace flexmbd::io {
@@ -62,6 +63,27 @@ Json definition(const detail::Kinds<T>& def) {
   return j;
 }
 
+// The formulations of beams and plates (bodies/registry.h).
+Json formulationList() {
+  Json list = Json::array();
+  for (const FormulationDescriptor* f : formulations()) {
+    Json j = Json::object();
+    j["name"] = f->name;
+    Json types = Json::array(), keys = Json::object();
+    for (const FormulationUse& u : f->uses) {
+      types.push_back(bodyTypeName(u.body_type));
+      keys[bodyTypeName(u.body_type)] = u.keys;
+    }
+    j["body_types"] = std::move(types);
+    j["count_key"] = f->count.key.empty() ? Json(nullptr) : Json(f->count.key);
+    j["count_size"] = f->count.size;
+    j["keys"] = std::move(keys);
+    j["drawing"] = f->drawing;
+    list.push_back(std::move(j));
+  }
+  return list;
+}
+
 Json build() {
   using namespace detail;
   // Named as the tables' FieldInfo::object refers to them.
@@ -85,6 +107,7 @@ Json build() {
   schema["version"] = 1;
   schema["root"] = "model";
   schema["definitions"] = std::move(defs);
+  schema["formulations"] = formulationList();
   return schema;
 }
 

@@ -6,7 +6,7 @@
 //
 // Layout:
 //   { "format": "flexmbd model", "version": 1, "root": "model",
-//     "definitions": { NAME: DEFINITION, ... } }
+//     "definitions": { NAME: DEFINITION, ... }, "formulations": [FORMULATION, ...] }
 // A DEFINITION is an object with a fixed set of keys:
 //   { "fields": [FIELD, ...] }
 // or one whose keys depend on a discriminating key (a body's "type"):
@@ -29,6 +29,13 @@
 // (or its default depends on other keys, see docs/model-format.md). Rules across keys (a rigid
 // body's mass and inertia, or shape and density; points needing s or uv by the body they name)
 // are in docs/model-format.md, not here.
+// A FORMULATION (one per line of core/bodies/registry.cpp, in its order), what a beam's or
+// plate's "formulation": {"type": NAME} may be:
+//   { "name": "modal", "body_types": ["beam", "plate"], "count_key": "modes", "count_size": 1,
+//     "keys": { "beam": ["modes", ...], "plate": [...] }, "drawing": "modal-mesh" }
+// "count_key" is the key a shorthand's count sets ("modal:4", "ancf-plate:2x2": "count_size"
+// integers), null when it takes none (rigid); "keys" are the formulation keys it reads per
+// body type; "drawing" is the `drawing` kind of its bodies in the scene message.
 #pragma once
 
 #include <string>

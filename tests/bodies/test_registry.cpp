@@ -1,10 +1,18 @@
-// Mass properties of bodies built from geometry, against textbook formulas.
+// core/bodies/registry.cpp: mass properties of bodies built from geometry against textbook
+// formulas; every registered formulation inside an assembled finite-difference check; the
+// formulation shorthands.
+#include "bodies/registry.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <set>
 
 #include "bodies/rigid/rigid_body.h"
+#include "support/dae.h"
 #include "support/fixture.h"
+#include "support/hanging.h"
 
 namespace flexmbd {
 namespace {
@@ -71,6 +79,108 @@ TEST(BodyRegistry, ModalBeamsAndPlatesHaveAFrameAndOneCoordinatePerMode) {
   bodies[1]->initialState(q, v);
   ASSERT_TRUE(bodies[1]->framePose(q, r, p));
   EXPECT_LT((r - Vec3(0.5, 0, 0)).norm(), 1e-15);
+}
+
+TEST(BodyRegistry, EveryFormulationPassesAnAssembledJacobianCheckWithAJointATorqueAndAForce) {
+  // Reference: central differences of the assembled residual M a + Phi_q^T lambda - Q and of
+  // Phi, at a state off the reference (random q deformation and v, seed 11), for each
+  // formulation on each body type it applies to, hung by a revolute joint (a spherical one on
+  // a body whose markers carry only a tangent) and by a fixed joint.
+  int checked = 0;
+  for (const FormulationDescriptor* f : formulations()) {
+    for (const FormulationUse& use : f->uses) {
+      // The body says whether its markers carry a full frame (a fixed joint needs none).
+      auto clamped = test::build(test::hangingModel(*f, use.body_type, "fixed"));
+      const Body& body = *clamped->system().bodies()[clamped->system().bodyIndex("b")];
+      const std::string hinge = body.frameAxes() == 3 ? "revolute" : "spherical";
+      for (const std::string& joint : {hinge, std::string("fixed")}) {
+        SCOPED_TRACE(f->name + " " + bodyTypeName(use.body_type) + " " + joint);
+        auto sim = test::build(test::hangingModel(*f, use.body_type, joint));
+        test::DaeAtStart start = test::daeOf(*sim);
+        const int n = start.dae.numCoordinates(), m = start.dae.numConstraints();
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> u(-1, 1);
+        auto random = [&](int size, double scale) {
+          return VecX(VecX::NullaryExpr(size, [&] { return scale * u(rng); }));
+        };
+        const VecX q = start.q0 + random(n, 0.02), v = random(n, 0.5);
+        test::checkDaeJacobians(start.dae, 0.37, q, v, random(n, 1.0), random(m, 10.0));
+        // At t = 0 the position sensor is where the spec puts its point.
+        RunResult r;
+        const auto rows = test::runRows(test::hangingModel(*f, use.body_type, joint), r);
+        ASSERT_FALSE(rows.empty());
+        const auto& columns = sim->columns();
+        const auto x = std::find(columns.begin(), columns.end(), "pos.x") - columns.begin();
+        ASSERT_LT(x + 2, static_cast<long>(columns.size()));
+        const Vec3 p(rows[0][1 + x], rows[0][2 + x], rows[0][3 + x]);
+        EXPECT_LT((p - test::sensorPoint(use.body_type)).norm(), 1e-9);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 2 * static_cast<int>(formulations().size()));
+}
+
+TEST(BodyRegistry, NamesAreUniqueAndFoundAndEveryFormulationCanBeBuiltAndDrawn) {
+  // Reference: the table itself; a body built by a descriptor reports its name.
+  std::set<std::string> names;
+  for (const FormulationDescriptor* f : formulations()) {
+    EXPECT_TRUE(names.insert(f->name).second) << f->name;
+    EXPECT_EQ(findFormulation(f->name), f);
+    EXPECT_FALSE(f->uses.empty()) << f->name;
+    EXPECT_FALSE(f->drawing.empty()) << f->name;
+    ASSERT_TRUE(f->make && f->draw) << f->name;
+    EXPECT_EQ(f->deflection_check == DeflectionCheck::LinearModes, f->elastic_deflection != nullptr);
+    for (const FormulationUse& use : f->uses) {
+      auto sim = test::build(test::hangingModel(*f, use.body_type, "fixed"));
+      const Body& body = *sim->system().bodies()[sim->system().bodyIndex("b")];
+      EXPECT_EQ(body.formulation(), f->name);
+      spec::Body b = sim->model().bodies[0];
+      EXPECT_EQ(formulationOf(b), f);
+      const Drawing d = f->draw(b, body);
+      EXPECT_EQ(d.kind, f->drawing);
+      EXPECT_EQ(d.pose_position.has_value(), f->has_frame) << f->name;
+    }
+  }
+  EXPECT_EQ(findFormulation("no-such"), nullptr);
+  spec::Body plate;
+  plate.type = spec::BodyType::Plate;
+  plate.formulation.type = "ancf-cable";  // a beam formulation
+  EXPECT_EQ(formulationOf(plate), nullptr);
+  spec::Body ball;
+  EXPECT_EQ(formulationOf(ball), findFormulation("rigid"));
+}
+
+TEST(BodyRegistry, ShorthandsOfEveryFormulationReadAndWriteBack) {
+  // Reference: the shorthand grammar (registry.h): NAME, NAME:N or NAME:NxM by CountKey.
+  for (const FormulationDescriptor* f : formulations()) {
+    const std::string text = f->name + (f->count.size == 1   ? ":3"
+                                        : f->count.size == 2 ? ":3x2"
+                                                             : "");
+    const FormulationShorthand s = parseFormulationShorthand(text);
+    EXPECT_EQ(s.formulation, f);
+    EXPECT_EQ(static_cast<int>(s.counts.size()), f->count.size);
+    spec::Formulation base;
+    base.type = f->name;
+    base.mode_set = "craig-bampton";
+    const spec::Formulation same = applyShorthand(s, base);
+    EXPECT_EQ(formulationShorthand(same), text);
+    EXPECT_EQ(same.mode_set, "craig-bampton");  // the same type keeps its other keys
+    base.type = f->name == "rigid" ? "modal" : "rigid";
+    EXPECT_EQ(applyShorthand(s, base).mode_set, "free");  // another type starts from defaults
+    if (f->count.size > 0) {
+      EXPECT_THROW(parseFormulationShorthand(f->name), std::invalid_argument);
+      EXPECT_THROW(parseFormulationShorthand(f->name + ":0"), std::invalid_argument);
+      EXPECT_THROW(parseFormulationShorthand(f->name + ":x"), std::invalid_argument);
+    } else {
+      EXPECT_THROW(parseFormulationShorthand(f->name + ":2"), std::invalid_argument);
+    }
+  }
+  EXPECT_EQ(applyShorthand(parseFormulationShorthand("modal:4"), {}).modes, 4);
+  EXPECT_EQ(applyShorthand(parseFormulationShorthand("ancf-plate:4x2"), {}).elements_uv,
+            (std::array<int, 2>{4, 2}));
+  EXPECT_THROW(parseFormulationShorthand("ancf-plate:4"), std::invalid_argument);
+  EXPECT_THROW(parseFormulationShorthand("bogus:4"), std::invalid_argument);
 }
 
 }  // namespace

@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "bodies/registry.h"
 #include "io/model_io.h"
 #include "io/model_io_test_util.h"
 
@@ -185,6 +187,47 @@ TEST(ModelSchema, FormulationTypes) {
   ASSERT_NE(findField(plate_body, "formulation"), nullptr);
   EXPECT_EQ(findField(beam_body, "formulation")->at("object"), "beam formulation");
   EXPECT_EQ(findField(plate_body, "formulation")->at("object"), "plate formulation");
+}
+
+TEST(ModelSchema, FormulationsAreTheRegistrysAndTheirKeysAreTheFormulationDefinitions) {
+  // Reference: the registry (core/bodies/registry.h), in its order; the keys each
+  // formulation reads are the fields of its body type's formulation definition, and every
+  // field there but "type" is read by one of them.
+  const json s = schema();
+  const json& list = s.at("formulations");
+  ASSERT_EQ(list.size(), formulations().size());
+  std::map<std::string, std::set<std::string>> read;  // body type -> keys read
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const FormulationDescriptor& f = *formulations()[i];
+    const json& j = list[i];
+    EXPECT_EQ(j.at("name"), f.name);
+    EXPECT_EQ(j.at("drawing"), f.drawing);
+    EXPECT_EQ(j.at("count_size"), f.count.size);
+    if (f.count.key.empty()) {
+      EXPECT_TRUE(j.at("count_key").is_null()) << f.name;
+    } else {
+      EXPECT_EQ(j.at("count_key"), f.count.key);
+    }
+    ASSERT_EQ(j.at("body_types").size(), f.uses.size()) << f.name;
+    for (std::size_t k = 0; k < f.uses.size(); ++k) {
+      const std::string type = bodyTypeName(f.uses[k].body_type);
+      EXPECT_EQ(j.at("body_types")[k], type);
+      EXPECT_EQ(j.at("keys").at(type), f.uses[k].keys);
+      const json fields = fieldsOf(s, type + " formulation");
+      const auto types = choicesOf(*findField(fields, "type"));
+      EXPECT_NE(std::find(types.begin(), types.end(), f.name), types.end()) << f.name;
+      for (const std::string& key : f.uses[k].keys) {
+        EXPECT_NE(findField(fields, key), nullptr) << f.name << " reads " << key;
+        read[type].insert(key);
+      }
+      if (!f.count.key.empty())
+        EXPECT_TRUE(f.reads(f.uses[k].body_type, f.count.key)) << f.name;
+    }
+  }
+  for (const std::string type : {"beam", "plate"})
+    for (const auto& field : fieldsOf(s, type + " formulation"))
+      if (field.at("key") != "type")
+        EXPECT_TRUE(read[type].count(field.at("key"))) << type << " " << field.at("key");
 }
 
 TEST(ModelSchema, RequiredKeysAndDefaults) {

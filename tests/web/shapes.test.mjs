@@ -89,14 +89,16 @@ describe('quaternions', () => {
     // q: [junk, r(3), p(4), a(2)]
     const q = [9, 1, 2, 3, c, 0, 0, c, 0.5, -2];
     const body = {
-      name: 'm', formulation: 'modal', pose: { position: 1, quaternion: 4 }, modal_coordinates: 8,
+      name: 'm', formulation: 'modal', drawing: 'modal-mesh', pose: { position: 1, quaternion: 4 },
+      modal_coordinates: 8,
       nodes: [[0, 0, 0], [1, 0, 0]],
       phi: [[0, 0, 0, 0, 0, 0.2], [0, 0, 0, 0.01, 0, 0.05]],
     };
     // node 1: u = (1 - 0.02, 0, 0.1 - 0.1) -> rotated about z: (0, 0.98, 0)
     near(shapes.modalPoint(body, q, 1), [1, 2.98, 3], 1e-15, 'modal node 1');
     near(shapes.modalPoint(body, q, 0), [1, 2, 3], 1e-15, 'modal node 0');
-    near(shapes.rigidPoint({ ...body, formulation: 'rigid' }, q, [0, 0, 2]), [1, 2, 5], 1e-15,
+    const rigid = { ...body, formulation: 'rigid', drawing: 'pose' };
+    near(shapes.rigidPoint(rigid, q, [0, 0, 2]), [1, 2, 5], 1e-15,
          'rigid point');
   });
 });
@@ -125,6 +127,7 @@ describe('cubic Hermite (ANCF cable and beam)', () => {
     }
     const body = {
       name: per === 6 ? 'cable' : 'beam', formulation: per === 6 ? 'ancf-cable' : 'ancf-beam',
+      drawing: 'hermite-curve', node_layout: per === 6 ? 'r,r_x' : 'r,r_x,r_y,r_z',
       offset, size: per * (ne + 1), nodes: ne + 1, coordinates_per_node: per, element_length: L,
     };
     return { q, body };
@@ -203,7 +206,8 @@ describe('Adini rectangle (ANCF plate)', () => {
         q.set(bilin(x, y), o + 9);
       }
     const body = {
-      name: 'plate', formulation: 'ancf-plate', offset, size: 12 * (nu + 1) * (nv + 1),
+      name: 'plate', formulation: 'ancf-plate', drawing: 'adini-surface', offset,
+      size: 12 * (nu + 1) * (nv + 1),
       grid: [nu + 1, nv + 1], coordinates_per_node: 12, element_size: [du, dv],
     };
     return { q, body };
@@ -438,6 +442,11 @@ describe('against the core (flexmbd serve)', () => {
     }
     assert.equal(next, scene.frame.coordinates);
     assert.equal(body.cable.formulation, 'ancf-cable');
+    // Each body says how it is drawn (its formulation's descriptor in core/bodies).
+    assert.equal(body.cable.drawing, 'hermite-curve');
+    assert.equal(body.beam.drawing, 'hermite-curve');
+    assert.equal(body.plate.drawing, 'adini-surface');
+    assert.equal(body.modal.drawing, 'modal-mesh');
     assert.equal(body.cable.coordinates_per_node, 6);
     assert.equal(body.cable.nodes, 4);
     assert.ok(Math.abs(body.cable.element_length - 1 / 3) < 1e-15);

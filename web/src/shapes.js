@@ -153,9 +153,16 @@ export function curveElement(body, s) {
   return { element: e, xi: x - e };
 }
 
-function checkCurve(body, formulations) {
-  if (!formulations.includes(body.formulation))
-    throw new Error(`body '${body.name}' is ${body.formulation}, not ${formulations.join(' or ')}`);
+// Throws unless the scene draws `body` as `kind` (its `drawing`, docs/streaming.md).
+function checkDrawing(body, kind) {
+  if (body.drawing !== kind)
+    throw new Error(`body '${body.name}' is drawn as ${body.drawing}, not ${kind}`);
+}
+
+// True when a curve's nodes carry the cross-section directors r_y, r_z (its `node_layout`).
+function hasDirectors(body) {
+  const layout = (body.node_layout ?? '').split(',');
+  return layout.includes('r_y') && layout.includes('r_z');
 }
 
 // Sum of w[k] times the 3-vector at q[base[k]] into out (at out[o..o+2]).
@@ -203,7 +210,7 @@ function curveAt(body, q, e, xi, pos, po, tan, to, ry, rz, dirOffset) {
  * @returns {{position: number[], tangent: number[], element: number, xi: number}}
  */
 export function cablePoint(body, q, s) {
-  checkCurve(body, ['ancf-cable', 'ancf-beam']);
+  checkDrawing(body, 'hermite-curve');
   const { element, xi } = curveElement(body, s);
   const position = [0, 0, 0], tangent = [0, 0, 0];
   curveAt(body, q, element, xi, position, 0, tangent, 0, null, null, 0);
@@ -219,7 +226,8 @@ export function cablePoint(body, q, s) {
  *   xi: number}}
  */
 export function beamPoint(body, q, s) {
-  checkCurve(body, ['ancf-beam']);
+  checkDrawing(body, 'hermite-curve');
+  if (!hasDirectors(body)) throw new Error(`body '${body.name}' has no directors r_y, r_z`);
   const { element, xi } = curveElement(body, s);
   const position = [0, 0, 0], tangent = [0, 0, 0], ry = [0, 0, 0], rz = [0, 0, 0];
   curveAt(body, q, element, xi, position, 0, tangent, 0, ry, rz, 0);
@@ -318,8 +326,7 @@ function plateAt(body, q, ie, je, xi, eta, pos, po, extras) {
  *   je: number, xi: number, eta: number}}
  */
 export function platePoint(body, q, u, v) {
-  if (body.formulation !== 'ancf-plate')
-    throw new Error(`body '${body.name}' is ${body.formulation}, not ancf-plate`);
+  checkDrawing(body, 'adini-surface');
   const el = plateElement(body, u, v);
   const position = [0, 0, 0];
   const extras = { rx: [0, 0, 0], ry: [0, 0, 0], rz: [0, 0, 0] };
@@ -369,8 +376,8 @@ export function framedNodes(body, q) {
   const pose = bodyPose(body, q);
   const out = new Float32Array(3 * body.nodes.length);
   for (let n = 0; n < body.nodes.length; ++n) {
-    const x = body.formulation === 'modal' ? modalPoint(body, q, n, pose)
-                                           : rigidPoint(body, q, body.nodes[n], pose);
+    const x = body.drawing === 'modal-mesh' ? modalPoint(body, q, n, pose)
+                                            : rigidPoint(body, q, body.nodes[n], pose);
     out.set(x, 3 * n);
   }
   return out;
@@ -388,7 +395,7 @@ export function framedNodes(body, q) {
  * @returns {Float32Array} xyz, 3 numbers per point
  */
 export function sampleCurve(body, q, samplesPerElement = 8) {
-  if (body.formulation === 'ancf-cable' || body.formulation === 'ancf-beam') {
+  if (body.drawing === 'hermite-curve') {
     const spe = Math.max(1, Math.floor(samplesPerElement)), ne = body.nodes - 1;
     const out = new Float32Array(3 * (ne * spe + 1));
     const p = [0, 0, 0];
@@ -406,7 +413,7 @@ export function sampleCurve(body, q, samplesPerElement = 8) {
     order.forEach((n, i) => out.set(nodes.subarray(3 * n, 3 * n + 3), 3 * i));
     return out;
   }
-  throw new Error(`sampleCurve: body '${body.name}' (${body.formulation}) is not a curve`);
+  throw new Error(`sampleCurve: body '${body.name}' (${body.drawing}) is not a curve`);
 }
 
 /**
@@ -417,8 +424,8 @@ export function sampleCurve(body, q, samplesPerElement = 8) {
  *   rz: Float32Array|null, count: number}}
  */
 export function sampleCurveFrames(body, q, samplesPerElement = 8) {
-  checkCurve(body, ['ancf-cable', 'ancf-beam']);
-  const beam = body.formulation === 'ancf-beam';
+  checkDrawing(body, 'hermite-curve');
+  const beam = hasDirectors(body);
   const spe = Math.max(1, Math.floor(samplesPerElement)), ne = body.nodes - 1;
   const count = ne * spe + 1;
   const positions = new Float32Array(3 * count), tangents = new Float32Array(3 * count);
@@ -448,7 +455,7 @@ export function sampleCurveFrames(body, q, samplesPerElement = 8) {
  * @returns {{positions: Float32Array, nu: number, nv: number, directors?: Float32Array}}
  */
 export function sampleSurface(body, q, samplesPerElement = 4, { normals = false } = {}) {
-  if (body.formulation === 'ancf-plate') {
+  if (body.drawing === 'adini-surface') {
     const spe = Math.max(1, Math.floor(samplesPerElement));
     const neu = body.grid[0] - 1, nev = body.grid[1] - 1;
     const nu = neu * spe + 1, nv = nev * spe + 1;
@@ -470,5 +477,5 @@ export function sampleSurface(body, q, samplesPerElement = 4, { normals = false 
   if (body.pose && Array.isArray(body.nodes) && body.grid) {
     return { positions: framedNodes(body, q), nu: body.grid[0], nv: body.grid[1] };
   }
-  throw new Error(`sampleSurface: body '${body.name}' (${body.formulation}) is not a surface`);
+  throw new Error(`sampleSurface: body '${body.name}' (${body.drawing}) is not a surface`);
 }

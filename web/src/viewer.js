@@ -7,6 +7,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import * as S from './shapes.js';
 
+// Colours per formulation; one the table does not name is drawn grey.
 export const FORMULATION_COLOURS = {
   rigid: 0x8a8f98, modal: 0x2f6fd6, 'ancf-cable': 0xe07b00, 'ancf-beam': 0xc62828,
   'ancf-plate': 0x43a047,
@@ -200,19 +201,20 @@ export class Viewer {
       });
       const plain = new THREE.MeshStandardMaterial({ color: colour, roughness: 0.6, metalness: 0.1 });
       const d = { body, colour, kind: null, object: null };
-      const f = body.formulation;
-      if (f === 'ancf-cable' || f === 'ancf-beam') {
+      // By the scene's drawing kind (docs/streaming.md); a body with a frame and no known
+      // drawing is drawn by its pose.
+      if (body.drawing === 'hermite-curve') {
         d.kind = 'curve';
         d.samples = 8;
         const n = (body.nodes - 1) * d.samples + 1;
         d.tube = new Tube(n, halfSizes(body), material);
         d.object = d.tube.mesh;
-      } else if (f === 'ancf-plate') {
+      } else if (body.drawing === 'adini-surface') {
         d.kind = 'surface';
         d.samples = 6;
         d.surface = new Surface((body.grid[0] - 1) * d.samples + 1, (body.grid[1] - 1) * d.samples + 1, material);
         d.object = d.surface.mesh;
-      } else if (f === 'modal') {
+      } else if (body.drawing === 'modal-mesh') {
         if (body.grid) {
           d.kind = 'modal-surface';
           d.surface = new Surface(body.grid[0], body.grid[1], material);
@@ -223,9 +225,11 @@ export class Viewer {
           d.tube = new Tube(d.order.length, halfSizes(body), material);
           d.object = d.tube.mesh;
         }
-      } else {
+      } else if (body.pose) {
         d.kind = 'rigid';
         d.object = this.rigidObject(body, plain);
+      } else {
+        continue;  // a drawing this page does not know, without a frame to place it by
       }
       d.object.name = body.name;
       this.bodies.add(d.object);
