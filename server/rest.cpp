@@ -74,7 +74,7 @@ json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json statusJson(const RunStatus& s) {
   json j{{"id", s.id},
          {"model", s.model},
-         {"status", s.status},
+         {"status", toString(s.status)},
          {"t", s.t},
          {"t_end", s.t_end},
          {"progress", s.t_end > 0 ? std::min(1.0, s.t / s.t_end) : 0.0},
@@ -277,7 +277,7 @@ void RestServer::Impl::runRoutes() {
     json list = json::array();
     for (const auto& r : runs.list()) {
       const RunStatus s = r->status();
-      list.push_back({{"id", s.id}, {"model", s.model}, {"status", s.status}, {"t", s.t},
+      list.push_back({{"id", s.id}, {"model", s.model}, {"status", toString(s.status)}, {"t", s.t},
                       {"t_end", s.t_end}, {"cpu_s", s.cpu_s}});
     }
     reply(res, 200, list);
@@ -319,7 +319,7 @@ void RestServer::Impl::runRoutes() {
     run->results(columns, rows);
     const std::size_t w = columns.size() + 1;
     const RunStatus st = run->status();
-    res.set_header("X-Run-Status", st.status);
+    res.set_header("X-Run-Status", toString(st.status));
     if (wantsCsv(req)) {
       std::ostringstream out;
       io::CsvWriter csv(out);
@@ -333,7 +333,7 @@ void RestServer::Impl::runRoutes() {
     std::vector<std::string> names{"t"};
     names.insert(names.end(), columns.begin(), columns.end());
     json out{{"id", st.id},
-             {"status", st.status},
+             {"status", toString(st.status)},
              {"error", st.error.empty() ? json(nullptr) : json(st.error)},
              {"columns", names}};
     for (std::size_t c = 0; c < w; ++c) {
@@ -426,7 +426,6 @@ void RestServer::Impl::batchRoutes() {
           header.push_back(c);
     const bool as_csv = wantsCsv(req);
     json rows = json::array();
-    std::size_t finished = 0;
     std::ostringstream csv;
     csv << "run";
     for (const auto& p : b->paths) csv << "," << p;
@@ -443,7 +442,7 @@ void RestServer::Impl::batchRoutes() {
         values[b->paths[a]] = json::parse(b->values[k][a]);
       csv << st.id;
       for (const auto& v : b->values[k]) csv << "," << v;
-      csv << "," << st.status << "," << io::formatNumber(st.cpu_s) << ","
+      csv << "," << toString(st.status) << "," << io::formatNumber(st.cpu_s) << ","
           << io::formatNumber(st.t) << "," << st.steps;
       for (const auto& name : header) {
         const auto at = std::find(columns.begin(), columns.end(), name);
@@ -453,8 +452,7 @@ void RestServer::Impl::batchRoutes() {
         csv << "," << (has ? io::formatNumber(last[c]) : "");
       }
       csv << "\n";
-      if (st.status == "done" || st.status == "failed" || st.status == "cancelled") ++finished;
-      json row{{"run", st.id}, {"values", values}, {"status", st.status},
+      json row{{"run", st.id}, {"values", values}, {"status", toString(st.status)},
                {"cpu_s", st.cpu_s}, {"t", st.t}, {"steps", st.steps},
                {"error", st.error.empty() ? json(nullptr) : json(st.error)},
                {"final", final_values}};
@@ -465,9 +463,11 @@ void RestServer::Impl::batchRoutes() {
       rows.push_back(std::move(row));
     }
     if (as_csv) return res.set_content(csv.str(), "text/csv");
-    const std::string status = finished == b->runs.size() ? "done" : "running";
+    // A batch is done once every run has ended, else running (queued runs included).
+    const std::size_t finished = b->finished();
+    const JobStatus status = finished == b->runs.size() ? JobStatus::done : JobStatus::running;
     reply(res, 200, json{{"id", b->id}, {"model", b->model}, {"paths", b->paths},
-                         {"columns", header}, {"status", status}, {"finished", finished},
+                         {"columns", header}, {"status", toString(status)}, {"finished", finished},
                          {"count", b->runs.size()}, {"rows", rows}});
   });
 }
@@ -491,8 +491,11 @@ void RestServer::Impl::tradeoffRoutes() {
       prepared = prepareTradeoff(text, options.models, plan, issues);
     if (!prepared) return reply(res, 400, json{{"errors", issuesJson(issues)}});
     const int total = tradeoffRuns(*prepared);
-    const std::string id = tradeoffs.submit(std::move(prepared), name);
-    if (id.empty()) {
+    std::string id;
+    try {
+      id = tradeoffs.submit(std::move(prepared), name);
+    } catch (const JobRefused& e) {
+      if (e.httpStatus() != 429) return error(res, e.httpStatus(), e.what());
       res.set_header("Retry-After", "5");
       return error(res, 429, "trade-offs run one at a time and the queue is full: retry later");
     }
@@ -504,11 +507,12 @@ void RestServer::Impl::tradeoffRoutes() {
     if (!tradeoffs.snapshot(req.matches[1], s))
       return error(res, 404, "no trade-off '" + std::string(req.matches[1]) + "'");
     if (wantsCsv(req)) {
-      if (!s.report) return error(res, 409, "trade-off " + s.id + " is " + s.status + ": no table yet");
+      if (!s.report)
+        return error(res, 409, "trade-off " + s.id + " is " + toString(s.status) + ": no table yet");
       res.set_content(tradeoffCsv(*s.report), "text/csv");
       return;
     }
-    json out{{"id", s.id}, {"model", s.model}, {"status", s.status}, {"done", s.done},
+    json out{{"id", s.id}, {"model", s.model}, {"status", toString(s.status)}, {"done", s.done},
              {"total", s.total}, {"running", s.running}};
     if (!s.errors.empty()) out["errors"] = issuesJson(s.errors);
     if (s.report) out["report"] = tradeoffJson(*s.report);
@@ -519,7 +523,8 @@ void RestServer::Impl::tradeoffRoutes() {
     TradeoffSnapshot s;
     if (!tradeoffs.snapshot(req.matches[1], s))
       return error(res, 404, "no trade-off '" + std::string(req.matches[1]) + "'");
-    if (!s.report) return error(res, 409, "trade-off " + s.id + " is " + s.status + ": no plot yet");
+    if (!s.report)
+      return error(res, 409, "trade-off " + s.id + " is " + toString(s.status) + ": no plot yet");
     res.set_content(workPrecisionSvg(*s.report), "image/svg+xml");
   });
   http.Delete(R"(/api/tradeoff/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
@@ -527,8 +532,9 @@ void RestServer::Impl::tradeoffRoutes() {
     if (!tradeoffs.snapshot(req.matches[1], before))
       return error(res, 404, "no trade-off '" + std::string(req.matches[1]) + "'");
     tradeoffs.cancel(req.matches[1]);
-    const bool ended = before.status != "queued" && before.status != "running";
-    reply(res, 200, json{{"id", before.id}, {"cancel", ended ? "already " + before.status : "requested"}});
+    const bool ended = isFinal(before.status);
+    reply(res, 200, json{{"id", before.id},
+                         {"cancel", ended ? std::string("already ") + toString(before.status) : "requested"}});
   });
 }
 

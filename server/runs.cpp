@@ -11,23 +11,16 @@
 
 namespace flexmbd::server {
 
-namespace {
-
-bool isFinal(const std::string& s) { return s == "done" || s == "failed" || s == "cancelled"; }
-
-}  // namespace
+Run::Run(std::string id) : Job(std::move(id)) {}
 
 RunStatus Run::status() const {
+  const JobStatus state = this->state();  // first: once it is final, so is the record below
   std::lock_guard<std::mutex> lock(m_);
   RunStatus s = st_;
+  s.status = state;
   s.rows = columns_.empty() ? 0 : rows_.size() / (columns_.size() + 1);
   s.frames = frames_.size();
   return s;
-}
-
-bool Run::finished() const {
-  std::lock_guard<std::mutex> lock(m_);
-  return isFinal(st_.status);
 }
 
 void Run::results(std::vector<std::string>& columns, std::vector<double>& rows) const {
@@ -78,30 +71,18 @@ void Run::release() {
   latest_ = Frame{};
 }
 
-bool Run::cancel() {
-  {
-    std::lock_guard<std::mutex> lock(m_);
-    if (isFinal(st_.status)) return false;
-    cancel_ = true;
-    if (st_.status == "queued") {
-      st_.status = "cancelled";
-      st_.error = "cancelled before it started";
-      sim_.reset();
-    }
-  }
-  ++version_;
-  return true;
+void Run::cancelledWhileQueued() {
+  std::lock_guard<std::mutex> lock(m_);
+  st_.error = "cancelled before it started";
+  sim_.reset();
 }
 
-void Run::execute() {
+JobStatus Run::execute(const std::atomic<bool>& cancel) {
   std::unique_ptr<Simulation> sim;
   {
     std::lock_guard<std::mutex> lock(m_);
-    if (st_.status != "queued") return;  // cancelled while queued
-    st_.status = "running";
     sim = std::move(sim_);
   }
-  ++version_;
   const double cpu0 = threadCpuSeconds();
   const double h = sim->model().solver.step;
   std::string bytes;
@@ -134,15 +115,17 @@ void Run::execute() {
   };
   RunResult r;
   try {
-    r = sim->run(onRow, progress, &cancel_);
+    r = sim->run(onRow, progress, &cancel);
   } catch (const std::exception& e) {  // a bug, not a model problem: the run fails with it
     r.status = "failed";
     r.error = std::string("internal error: ") + e.what();
   }
   sim.reset();
+  const JobStatus end = r.status == "ok"          ? JobStatus::done
+                        : r.status == "cancelled" ? JobStatus::cancelled
+                                                  : JobStatus::failed;
   {
     std::lock_guard<std::mutex> lock(m_);
-    st_.status = r.status == "ok" ? "done" : r.status;
     st_.error = r.error;
     if (r.status == "cancelled" && st_.error.empty())
       st_.error = "cancelled at t = " + std::to_string(r.t) + " s";
@@ -154,14 +137,18 @@ void Run::execute() {
     st_.factorizations = r.stats.factorizations;
     st_.rejected = r.stats.rejected;
   }
-  ++version_;
+  return end;
 }
 
-RunManager::RunManager(const RunLimits& limits) : limits_(limits) {
-  int n = limits_.workers;
-  if (n <= 0) n = std::max(1u, std::thread::hardware_concurrency());
-  for (int i = 0; i < n; ++i) threads_.emplace_back([this] { work(); });
+std::size_t Batch::finished() const {
+  return static_cast<std::size_t>(
+      std::count_if(runs.begin(), runs.end(), [](const auto& r) { return r->finished(); }));
 }
+
+RunManager::RunManager(const RunLimits& limits)
+    : limits_(limits),
+      queue_("runs", "r", QueueLimits{limits.max_queued, limits.max_kept, limits.max_kept_bytes},
+             std::make_unique<LocalPool>(limits.workers)) {}
 
 RunManager::~RunManager() { shutdown(); }
 
@@ -187,42 +174,22 @@ std::shared_ptr<Run> RunManager::prepare(const std::string& text, const std::str
       return nullptr;
     }
   }
-  auto run = std::shared_ptr<Run>(new Run());
-  {
-    std::lock_guard<std::mutex> lock(m_);
-    run->id_ = "r" + std::to_string(next_id_++);
-  }
+  auto run = std::shared_ptr<Run>(new Run(queue_.newId()));
   run->model_ = model_name.empty() ? model.name : model_name;
   run->live_ = live;
   run->output_step_ = so.output_step.value_or(so.step);
   run->max_frame_bytes_ = limits_.max_frame_bytes;
   run->columns_ = sim->columns();
-  run->scene_ = sceneMessage(*sim, run->id_, run->model_);
-  run->st_.id = run->id_;
+  run->scene_ = sceneMessage(*sim, run->id(), run->model_);
+  run->st_.id = run->id();
   run->st_.model = run->model_;
-  run->st_.status = "queued";
   run->st_.t_end = so.analysis == "static" ? 1.0 : so.t_end;
   run->sim_ = std::move(sim);
   return run;
 }
 
 void RunManager::enqueue(const std::vector<std::shared_ptr<Run>>& runs) {
-  {
-    std::lock_guard<std::mutex> lock(m_);
-    if (stopping_) throw RunRefused(503, "the server is shutting down");
-    if (queue_.size() + runs.size() > limits_.max_queued)
-      throw RunRefused(429, std::to_string(queue_.size()) + " runs are queued and " +
-                                std::to_string(runs.size()) + " more do not fit (limit " +
-                                std::to_string(limits_.max_queued) +
-                                "): retry when some have finished");
-    for (const auto& r : runs) {
-      queue_.push_back(r);
-      runs_[r->id()] = r;
-      order_.push_back(r->id());
-    }
-    forgetOld();
-  }
-  cv_.notify_all();
+  queue_.submit({runs.begin(), runs.end()});
 }
 
 std::shared_ptr<Batch> RunManager::addBatch(Batch batch) {
@@ -238,33 +205,9 @@ std::shared_ptr<Batch> RunManager::addBatch(Batch batch) {
   return b;
 }
 
-void RunManager::forgetOld() {
-  // Finished runs beyond the count or memory limit, oldest first; unfinished ones are always
-  // kept (their memory is bounded per run).
-  std::size_t finished = 0, bytes = 0;
-  for (const auto& id : order_) {
-    const auto& r = runs_[id];
-    if (r->finished()) ++finished, bytes += r->bytes();
-  }
-  for (auto it = order_.begin();
-       it != order_.end() && (finished > limits_.max_kept || bytes > limits_.max_kept_bytes);) {
-    const auto& r = runs_[*it];
-    if (r->finished()) {
-      --finished;
-      bytes -= std::min(bytes, r->bytes());
-      r->release();  // a batch may still hold it
-      runs_.erase(*it);
-      it = order_.erase(it);
-    } else {
-      ++it;
-    }
-  }
-}
-
+// The queue holds only runs (enqueue is its one way in).
 std::shared_ptr<Run> RunManager::find(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(m_);
-  const auto it = runs_.find(id);
-  return it == runs_.end() ? nullptr : it->second;
+  return std::static_pointer_cast<Run>(queue_.find(id));
 }
 
 std::shared_ptr<Batch> RunManager::findBatch(const std::string& id) const {
@@ -274,42 +217,9 @@ std::shared_ptr<Batch> RunManager::findBatch(const std::string& id) const {
 }
 
 std::vector<std::shared_ptr<Run>> RunManager::list() const {
-  std::lock_guard<std::mutex> lock(m_);
   std::vector<std::shared_ptr<Run>> out;
-  for (const auto& id : order_) out.push_back(runs_.at(id));
+  for (const auto& j : queue_.list()) out.push_back(std::static_pointer_cast<Run>(j));
   return out;
-}
-
-void RunManager::work() {
-  for (;;) {
-    std::shared_ptr<Run> run;
-    {
-      std::unique_lock<std::mutex> lock(m_);
-      cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
-      if (stopping_) return;
-      run = queue_.front();
-      queue_.pop_front();
-    }
-    run->execute();
-    std::lock_guard<std::mutex> lock(m_);
-    forgetOld();
-  }
-}
-
-void RunManager::shutdown() {
-  std::vector<std::shared_ptr<Run>> all;
-  {
-    std::lock_guard<std::mutex> lock(m_);
-    if (stopping_ && threads_.empty()) return;
-    stopping_ = true;
-    for (const auto& kv : runs_) all.push_back(kv.second);
-    queue_.clear();
-  }
-  for (const auto& r : all) r->cancel();
-  cv_.notify_all();
-  for (auto& t : threads_)
-    if (t.joinable()) t.join();
-  threads_.clear();
 }
 
 }  // namespace flexmbd::server

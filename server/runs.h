@@ -1,23 +1,21 @@
 // Runs of `flexmbd serve` (interfaces.md section 3, docs/server.md): models compiled on the
-// request's thread (so that an invalid model is a 400 with every problem), queued, and
-// integrated on a bounded pool of worker threads. Each run records its sensor rows (results
-// as CSV or JSON, kept when it fails) and its frames (docs/streaming.md) for stream clients,
-// live and replay. Batches are sets of runs from one model and a sweep.
+// request's thread (so that an invalid model is a 400 with every problem), then jobs of the
+// server's job queue (jobs.h), integrated on its pool of worker threads. Each run records its
+// sensor rows (results as CSV or JSON, kept when it fails) and its frames (docs/streaming.md)
+// for stream clients, live and replay. Batches are sets of runs from one model and a sweep.
 // No JSON and no HTTP here: rest.cpp and stream.cpp are the edges.
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "jobs.h"
 #include "model/spec.h"
 
 namespace flexmbd {
@@ -37,17 +35,11 @@ struct RunLimits {
 };
 
 // A refused submission: the queue is full (429, retry later) or the server is stopping (503).
-class RunRefused : public std::runtime_error {
- public:
-  RunRefused(int status, const std::string& why) : std::runtime_error(why), status_(status) {}
-  int httpStatus() const { return status_; }
-
- private:
-  int status_;
-};
+using RunRefused = JobRefused;
 
 struct RunStatus {
-  std::string id, model, status, error;  // status: queued, running, done, failed, cancelled
+  std::string id, model, error;
+  JobStatus status = JobStatus::queued;
   double t = 0.0, t_end = 0.0;           // s: reached, to reach
   long steps = 0;
   double cpu_s = 0.0;
@@ -64,9 +56,9 @@ struct Frame {
   std::shared_ptr<const std::string> bytes;
 };
 
-class Run {
+// A run: one job of the queue (id(), state(), finished(), cancel() are the Job's).
+class Run final : public Job {
  public:
-  const std::string& id() const { return id_; }
   const std::string& model() const { return model_; }
   // The scene message (JSON text), fixed before the run starts.
   const std::string& scene() const { return scene_; }
@@ -76,7 +68,6 @@ class Run {
   // Sensor columns (without t), fixed before the run starts.
   const std::vector<std::string>& columns() const { return columns_; }
   RunStatus status() const;
-  bool finished() const;
   // Sensor columns (without t) and the rows so far, row-major [t, values...].
   void results(std::vector<std::string>& columns, std::vector<double>& rows) const;
   // The last row's values (t first), empty before the first row.
@@ -90,24 +81,24 @@ class Run {
   std::uint64_t version() const { return version_.load(); }
 
   // Memory held by its results and recorded frames (bytes).
-  std::size_t bytes() const;
+  std::size_t bytes() const override;
+  // Frees the results and frames of a forgotten run but its last row (batch tables show it).
+  void release() override;
 
-  // Asks the run to stop; a queued run is cancelled at once. False when it has finished.
-  bool cancel();
+ protected:
+  JobStatus execute(const std::atomic<bool>& cancel) override;
+  void cancelledWhileQueued() override;
+  void changed() override { ++version_; }
 
  private:
   friend class RunManager;
-  Run() = default;
-  void execute();
-  // Frees the results and frames of a forgotten run but its last row (batch tables show it).
-  void release();
+  explicit Run(std::string id);
 
-  std::string id_, model_, scene_;
+  std::string model_, scene_;
   bool live_ = false;
   double output_step_ = 0.0;
   std::size_t max_frame_bytes_ = 0;
   std::unique_ptr<Simulation> sim_;  // released when the run ends
-  std::atomic<bool> cancel_{false};
   std::atomic<std::uint64_t> version_{0};
 
   mutable std::mutex m_;
@@ -126,8 +117,11 @@ struct Batch {
   std::vector<std::vector<std::string>> values;  // per run, one per path
   std::vector<std::string> columns;              // final values shown: these sensors/columns, or all
   std::vector<std::shared_ptr<Run>> runs;
+  // Its runs that have ended (done, failed or cancelled).
+  std::size_t finished() const;
 };
 
+// The runs and batches of the server: one JobQueue of runs (ids r1, r2, ...).
 class RunManager {
  public:
   explicit RunManager(const RunLimits& limits = {});
@@ -145,27 +139,19 @@ class RunManager {
   std::shared_ptr<Run> find(const std::string& id) const;
   std::shared_ptr<Batch> findBatch(const std::string& id) const;
   std::vector<std::shared_ptr<Run>> list() const;
-  int workers() const { return static_cast<int>(threads_.size()); }
+  int workers() const { return queue_.slots(); }
   const RunLimits& limits() const { return limits_; }
 
   // Cancels every queued and running run and joins the workers. Later submissions get 503.
-  void shutdown();
+  void shutdown() { queue_.shutdown(); }
 
  private:
-  void work();
-  void forgetOld();  // with m_ held: past max_kept runs or max_kept_bytes, oldest finished first
-
   RunLimits limits_;
-  mutable std::mutex m_;
-  std::condition_variable cv_;
-  bool stopping_ = false;
-  long next_id_ = 1, next_batch_ = 1;
-  std::deque<std::shared_ptr<Run>> queue_;
-  std::map<std::string, std::shared_ptr<Run>> runs_;
-  std::deque<std::string> order_;  // run ids, oldest first
+  JobQueue queue_;
+  mutable std::mutex m_;  // the batches
+  long next_batch_ = 1;
   std::map<std::string, std::shared_ptr<Batch>> batches_;
   std::deque<std::string> batch_order_;
-  std::vector<std::thread> threads_;
 };
 
 }  // namespace flexmbd::server

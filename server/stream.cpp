@@ -184,7 +184,7 @@ struct StreamServer::Impl {
   json statusOf(const Client& c) {
     return {{"type", "status"},   {"paused", c.paused},  {"speed", speedJson(c.speed)},
             {"cursor", c.cursor}, {"t", c.last_t},       {"sent", c.sent},
-            {"dropped", c.dropped}, {"run", c.run->id()}, {"run_status", c.run->status().status}};
+            {"dropped", c.dropped}, {"run", c.run->id()}, {"run_status", toString(c.run->status().status)}};
   }
 
   void message(Hdl h, WsServer::message_ptr m) {
@@ -303,7 +303,7 @@ struct StreamServer::Impl {
     }
     if (finished && c.cursor >= n && !more_live) {
       const RunStatus st = c.run->status();
-      sendText(h, {{"type", "end"}, {"status", st.status},
+      sendText(h, {{"type", "end"}, {"status", toString(st.status)},
                    {"error", st.error.empty() ? json(nullptr) : json(st.error)},
                    {"t", st.t}, {"frames", n}, {"sent", c.sent}, {"dropped", c.dropped},
                    {"frames_truncated", st.frames_truncated}});

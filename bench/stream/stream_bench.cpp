@@ -600,7 +600,7 @@ int main(int argc, char** argv) {
         streamTo(server, finished_run, 1, warm, false);
       }
       if (rep.alone.status.status != "done")
-        notes.push_back(rep.scene.name + ": the run ended '" + rep.alone.status.status + "' " +
+        notes.push_back(rep.scene.name + ": the run ended '" + toString(rep.alone.status.status) + "' " +
                         rep.alone.status.error);
       for (int k : o.clients) {
         if (o.replay) {

@@ -9,6 +9,7 @@
 
 #include <httplib.h>
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -57,17 +58,23 @@ TEST(RestRuns, AStoredModelRunsWithOverridesAndGivesItsResultsAsCsvAndJson) {
   LiveServer s;
   s.writeModel("pend", kPendulum);
   httplib::Client c("127.0.0.1", s.port);
+  const auto wall0 = std::chrono::steady_clock::now();
   const json started = post(c, "/api/runs", {{"model", "pend"}, {"set", {{"solver.t_end", 0.3}}}}, 202);
   const std::string id = started["id"];
   // A 0.3 s pendulum may already have ended by the time the answer is written.
   const std::string first = started["status"];
   EXPECT_TRUE(first == "queued" || first == "running" || first == "done") << started;
   const json st = waitRun(c, id);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   EXPECT_EQ(st["status"], "done") << st;
   EXPECT_DOUBLE_EQ(st["t"].get<double>(), 0.3);  // the override took
   EXPECT_EQ(st["t_end"], 0.3);
   EXPECT_GT(st["steps"].get<long>(), 290);
-  EXPECT_GT(st["cpu_s"].get<double>(), 0.0);
+  // cpu_s is the CPU time of the one thread that ran it: positive, and no more than the wall
+  // time this test saw pass from the request to the end.
+  const double cpu = st["cpu_s"].get<double>();
+  EXPECT_GT(cpu, 0.0);
+  EXPECT_LE(cpu, wall);
   EXPECT_TRUE(st["error"].is_null());
   EXPECT_EQ(st["rows"], 31);
 
@@ -181,11 +188,27 @@ TEST(RestRuns, ARunCanBeCancelledAndAFullQueueGets429) {
   // Cancel: the queued one at once, the running one at its next step.
   const json cq = json::parse(c.Delete(("/api/runs/" + q1).c_str())->body);
   EXPECT_EQ(cq["status"], "cancelled");
-  EXPECT_EQ(c.Delete(("/api/runs/" + running).c_str())->status, 200);
+  EXPECT_EQ(cq["rows"], 0);
+  const auto del = c.Delete(("/api/runs/" + running).c_str());
+  ASSERT_EQ(del->status, 200);
+  const json at_cancel = json::parse(del->body);  // its status just after the flag was set
+  EXPECT_EQ(at_cancel["cancel"], "requested");
   const json cr = waitRun(c, running);
   EXPECT_EQ(cr["status"], "cancelled");
-  EXPECT_LT(cr["t"].get<double>(), 1e4);
-  EXPECT_GT(cr["rows"].get<int>(), 0);  // what it computed is kept
+  // Stopped at the next step: the status it answered with was refreshed at most 1000 steps
+  // (1 s: every output step and every 1000 steps of h = 1e-3) before the request, and the
+  // flag is polled every step. A cancel that did not stop the run would go on to t = 1e4.
+  const double t_cancel = at_cancel["t"].get<double>(), t_end = cr["t"].get<double>();
+  EXPECT_GE(t_end, t_cancel);
+  EXPECT_LE(t_end, t_cancel + 1.0 + 1e-3) << at_cancel << cr;
+  // What it computed is kept: the rows it had, at most one more, all in its result.
+  const int rows = cr["rows"].get<int>();
+  EXPECT_GT(rows, 0);
+  EXPECT_GE(rows, at_cancel["rows"].get<int>());
+  EXPECT_LE(rows, at_cancel["rows"].get<int>() + 1);
+  const auto kept = c.Get(("/api/runs/" + running + "/result?format=csv").c_str());
+  EXPECT_EQ(std::count(kept->body.begin(), kept->body.end(), '\n'), rows + 1);  // and the header
+  EXPECT_NE(cr["error"].get<std::string>().find("cancelled at t = "), std::string::npos) << cr;
   // Cancelling an ended run changes nothing and says so (DELETE is idempotent).
   const auto again = c.Delete(("/api/runs/" + running).c_str());
   EXPECT_EQ(again->status, 200);
@@ -209,11 +232,13 @@ TEST(RestRuns, ABatchSweepsTheCartesianProductAndSummarizesEachRun) {
   body["set"] = {{"solver.t_end", 0.4}};
   body["sweep"] = sweep;
   body["sensors"] = {"ball"};
+  const auto wall0 = std::chrono::steady_clock::now();
   auto r = c.Post("/api/batch", body.dump(), "application/json");
   ASSERT_EQ(r->status, 202) << r->body;
   const json started = json::parse(r->body);
   ASSERT_EQ(started["runs"].size(), 6u);
   for (const auto& id : started["runs"]) waitRun(c, id);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const json b = json::parse(c.Get(("/api/batch/" + started["id"].get<std::string>()).c_str())->body);
   EXPECT_EQ(b["status"], "done");
   EXPECT_EQ(b["paths"], json::array({"solver.step", "solver.integrator"}));
@@ -229,10 +254,15 @@ TEST(RestRuns, ABatchSweepsTheCartesianProductAndSummarizesEachRun) {
   const double z0 = b["rows"][0]["final"]["ball.z"];
   for (const auto& row : b["rows"]) {
     EXPECT_EQ(row["status"], "done");
+    // The CPU time of the thread that ran it: positive, at most the batch's wall time.
     EXPECT_GT(row["cpu_s"].get<double>(), 0.0);
+    EXPECT_LE(row["cpu_s"].get<double>(), wall);
     EXPECT_EQ(row["final"].size(), 3u);  // only the chosen sensor's columns
     EXPECT_NEAR(row["final"]["ball.z"].get<double>(), z0, 1e-4) << row;
   }
+  // A quarter of the step is four times the steps of the same integrator: more CPU time.
+  EXPECT_GT(b["rows"][4]["cpu_s"].get<double>(), b["rows"][0]["cpu_s"].get<double>()) << b;
+  EXPECT_GT(b["rows"][5]["cpu_s"].get<double>(), b["rows"][1]["cpu_s"].get<double>()) << b;
   // The same table as CSV.
   r = c.Get(("/api/batch/" + started["id"].get<std::string>() + "?format=csv").c_str());
   EXPECT_EQ(r->body.substr(0, r->body.find('\n')),

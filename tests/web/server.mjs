@@ -1,5 +1,5 @@
-// A real `flexmbd serve` for the web tests: a copy of models/ in a temporary folder, free
-// ports, the URL read from its first line. FLEXMBD_BINARY overrides build/flexmbd.
+// A real `flexmbd serve` for the web tests: this checkout's build/flexmbd, a copy of models/
+// in a temporary folder, free ports, the URL read from its first line.
 import { spawn } from 'node:child_process';
 import { cpSync, mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -7,11 +7,12 @@ import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 export const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+// The server every web test runs: the checkout's own build, never another one.
+export const binary = join(root, 'build/flexmbd');
 
 export async function startServer() {
   const models = mkdtempSync(join(tmpdir(), 'flexmbd-web-'));
   cpSync(join(root, 'models'), models, { recursive: true });
-  const binary = process.env.FLEXMBD_BINARY ?? join(root, 'build/flexmbd');
   const child = spawn(binary, ['serve', '--port', '0', '--ws-port', '0', '--models', models,
                                '--web', join(root, 'web')], { stdio: ['ignore', 'pipe', 'pipe'] });
   let out = '';

@@ -7,8 +7,8 @@
 //    shapes.js rebuilds from the streamed float32 frames match the core's position sensors at
 //    the same t.
 //
-// Run: node --test tests/web/shapes.test.mjs   (FLEXMBD_BINARY=/path/to/flexmbd to choose the
-// server; default build/flexmbd, else /tmp/b2/flexmbd).
+// Run: node --test tests/web/shapes.test.mjs   (the server is this checkout's build/flexmbd:
+// build it first).
 import { test, before, after, describe } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
@@ -20,6 +20,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 import * as shapes from '../../web/src/shapes.js';
+import { binary } from './server.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 // ws lives in web/node_modules (not on this file's resolution path).
@@ -300,14 +301,6 @@ const model = {
   solver: { t_end: 0.2, integrator: 'hht', step: 1e-3, output_step: 0.01 },
 };
 
-function serverBinary() {
-  if (process.env.FLEXMBD_BINARY) return process.env.FLEXMBD_BINARY;
-  const built = path.join(root, 'build', 'flexmbd');
-  if (fs.existsSync(built)) return built;
-  if (fs.existsSync('/tmp/b2/flexmbd')) return '/tmp/b2/flexmbd';
-  return built;
-}
-
 // Starts `flexmbd serve` on free ports; resolves with {http, ws} once it prints its URL line.
 function startServer(binary, modelsDir) {
   return new Promise((resolve, reject) => {
@@ -384,8 +377,7 @@ describe('against the core (flexmbd serve)', () => {
   before(async () => {
     dir = fs.mkdtempSync(path.join(os.tmpdir(), 'flexmbd-shapes-'));
     fs.writeFileSync(path.join(dir, `${model.name}.json`), JSON.stringify(model, null, 2));
-    const binary = serverBinary();
-    assert.ok(fs.existsSync(binary), `no flexmbd binary at ${binary} (set FLEXMBD_BINARY)`);
+    assert.ok(fs.existsSync(binary), `no flexmbd binary at ${binary} (cmake --build build --target flexmbd)`);
     try {
       server = await startServer(binary, dir);
     } catch (e) {

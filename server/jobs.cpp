@@ -1,0 +1,200 @@
+#include "jobs.h"
+
+#include <algorithm>
+#include <ostream>
+
+namespace flexmbd::server {
+
+const char* toString(JobStatus s) {
+  switch (s) {
+    case JobStatus::queued: return "queued";
+    case JobStatus::running: return "running";
+    case JobStatus::done: return "done";
+    case JobStatus::failed: return "failed";
+    case JobStatus::cancelled: return "cancelled";
+  }
+  return "failed";
+}
+
+bool isFinal(JobStatus s) {
+  return s == JobStatus::done || s == JobStatus::failed || s == JobStatus::cancelled;
+}
+
+bool operator==(JobStatus s, std::string_view name) { return name == toString(s); }
+bool operator!=(JobStatus s, std::string_view name) { return !(s == name); }
+std::ostream& operator<<(std::ostream& out, JobStatus s) { return out << toString(s); }
+
+// ---- Job ------------------------------------------------------------------------------------
+
+JobStatus Job::state() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return state_;
+}
+
+bool Job::cancel() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (isFinal(state_)) return false;
+    cancel_ = true;
+    if (state_ == JobStatus::queued) {
+      state_ = JobStatus::cancelled;
+      // Under the lock: a reader of state() then sees the job's own record of it too.
+      cancelledWhileQueued();
+    }
+  }
+  changed();
+  return true;
+}
+
+void Job::run() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (state_ != JobStatus::queued) return;  // cancelled while it waited
+    state_ = JobStatus::running;
+  }
+  changed();
+  JobStatus end = JobStatus::failed;
+  try {
+    end = execute(cancel_);
+  } catch (const std::exception&) {  // a job records its own errors; this is the last guard
+    end = JobStatus::failed;
+  }
+  if (!isFinal(end)) end = JobStatus::failed;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    state_ = end;
+  }
+  changed();
+}
+
+// ---- LocalPool ------------------------------------------------------------------------------
+
+LocalPool::LocalPool(int threads) {
+  slots_ = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (int i = 0; i < slots_; ++i) threads_.emplace_back([this] { work(); });
+}
+
+LocalPool::~LocalPool() { stop(); }
+
+void LocalPool::start(std::shared_ptr<Job> job, std::function<void()> ended) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (stopping_) return;
+    pending_.emplace_back(std::move(job), std::move(ended));
+  }
+  cv_.notify_one();
+}
+
+void LocalPool::work() {
+  for (;;) {
+    std::pair<std::shared_ptr<Job>, std::function<void()>> next;
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      cv_.wait(lock, [this] { return stopping_ || !pending_.empty(); });
+      if (stopping_) return;
+      next = std::move(pending_.front());
+      pending_.pop_front();
+    }
+    next.first->run();
+    if (next.second) next.second();
+  }
+}
+
+void LocalPool::stop() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+    pending_.clear();
+  }
+  cv_.notify_all();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+  threads_.clear();
+}
+
+// ---- JobQueue -------------------------------------------------------------------------------
+
+JobQueue::JobQueue(std::string noun, std::string id_prefix, const QueueLimits& limits,
+                   std::unique_ptr<Executor> executor)
+    : noun_(std::move(noun)), prefix_(std::move(id_prefix)), limits_(limits),
+      executor_(std::move(executor)) {}
+
+JobQueue::~JobQueue() { shutdown(); }
+
+std::string JobQueue::newId() {
+  std::lock_guard<std::mutex> lock(m_);
+  return prefix_ + std::to_string(next_id_++);
+}
+
+void JobQueue::submit(const std::vector<std::shared_ptr<Job>>& jobs) {
+  std::lock_guard<std::mutex> lock(m_);
+  if (stopping_) throw JobRefused(503, "the server is shutting down");
+  const std::size_t queued = static_cast<std::size_t>(std::count_if(
+      jobs_.begin(), jobs_.end(), [](const auto& kv) { return kv.second->state() == JobStatus::queued; }));
+  if (queued + jobs.size() > limits_.max_queued)
+    throw JobRefused(429, std::to_string(queued) + " " + noun_ + " are queued and " +
+                              std::to_string(jobs.size()) + " more do not fit (limit " +
+                              std::to_string(limits_.max_queued) +
+                              "): retry when some have finished");
+  for (const auto& j : jobs) {
+    jobs_[j->id()] = j;
+    order_.push_back(j->id());
+  }
+  forgetOld();
+  // In order, under the lock: jobs of concurrent submissions do not interleave.
+  for (const auto& j : jobs)
+    executor_->start(j, [this] {
+      std::lock_guard<std::mutex> ended(m_);
+      forgetOld();
+    });
+}
+
+void JobQueue::forgetOld() {
+  // Finished jobs beyond the count or memory limit, oldest first; unfinished ones are always
+  // kept (their memory is bounded per job).
+  std::size_t finished = 0, bytes = 0;
+  for (const auto& id : order_) {
+    const auto& j = jobs_[id];
+    if (j->finished()) ++finished, bytes += j->bytes();
+  }
+  for (auto it = order_.begin();
+       it != order_.end() && (finished > limits_.max_kept || bytes > limits_.max_kept_bytes);) {
+    const auto& j = jobs_[*it];
+    if (j->finished()) {
+      --finished;
+      bytes -= std::min(bytes, j->bytes());
+      j->release();  // others (a batch) may still hold it
+      jobs_.erase(*it);
+      it = order_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+std::shared_ptr<Job> JobQueue::find(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(m_);
+  const auto it = jobs_.find(id);
+  return it == jobs_.end() ? nullptr : it->second;
+}
+
+std::vector<std::shared_ptr<Job>> JobQueue::list() const {
+  std::lock_guard<std::mutex> lock(m_);
+  std::vector<std::shared_ptr<Job>> out;
+  for (const auto& id : order_) out.push_back(jobs_.at(id));
+  return out;
+}
+
+void JobQueue::shutdown() {
+  std::vector<std::shared_ptr<Job>> all;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    stopping_ = true;
+    for (const auto& kv : jobs_) all.push_back(kv.second);
+  }
+  for (const auto& j : all) j->cancel();
+  executor_->stop();  // without m_: a worker's `ended` takes it
+}
+
+}  // namespace flexmbd::server

@@ -1,0 +1,157 @@
+// The one job layer of `flexmbd serve` (docs/server.md, "Jobs"): runs, the runs of a batch and
+// trade-offs share one lifecycle. A job is queued, then running, then ends done, failed or
+// cancelled (final: it never changes again). A JobQueue bounds how many jobs wait, hands each
+// to an Executor (what runs a job: threads of this process today) and forgets the oldest
+// finished jobs past its limits. No JSON and no HTTP here.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <iosfwd>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+namespace flexmbd::server {
+
+enum class JobStatus { queued, running, done, failed, cancelled };
+
+// The REST spelling: "queued", "running", "done", "failed", "cancelled".
+const char* toString(JobStatus s);
+// done, failed and cancelled.
+bool isFinal(JobStatus s);
+// Compares with the REST spelling (status == "done").
+bool operator==(JobStatus s, std::string_view name);
+bool operator!=(JobStatus s, std::string_view name);
+std::ostream& operator<<(std::ostream& out, JobStatus s);
+
+// A refused submission: the queue is full (429, retry later) or stopping (503).
+class JobRefused : public std::runtime_error {
+ public:
+  JobRefused(int status, const std::string& why) : std::runtime_error(why), status_(status) {}
+  int httpStatus() const { return status_; }
+
+ private:
+  int status_;
+};
+
+// One unit of work with its lifecycle. Subclasses hold what the work reads and writes.
+class Job {
+ public:
+  explicit Job(std::string id) : id_(std::move(id)) {}
+  virtual ~Job() = default;
+  Job(const Job&) = delete;
+  Job& operator=(const Job&) = delete;
+
+  const std::string& id() const { return id_; }
+  JobStatus state() const;
+  bool finished() const { return isFinal(state()); }
+  bool cancelRequested() const { return cancel_.load(); }
+
+  // Asks the job to stop: a queued job is cancelled at once, a running one when its work
+  // next polls the flag. False when it has already ended.
+  bool cancel();
+  // Runs the job on the calling thread (an executor's): queued -> running -> final. Does
+  // nothing for a job cancelled while queued.
+  void run();
+
+  // Memory its results hold (bytes), counted against the queue's limit.
+  virtual std::size_t bytes() const { return 0; }
+  // The queue has forgotten the job: free what no one can ask for any more.
+  virtual void release() {}
+
+ protected:
+  // The work. Returns how it ended (done, failed or cancelled); `cancel` turns true when
+  // the job is asked to stop.
+  virtual JobStatus execute(const std::atomic<bool>& cancel) = 0;
+  // A queued job was cancelled: it will never execute.
+  virtual void cancelledWhileQueued() {}
+  // After every change of state().
+  virtual void changed() {}
+
+ private:
+  const std::string id_;
+  std::atomic<bool> cancel_{false};
+  mutable std::mutex m_;
+  JobStatus state_ = JobStatus::queued;
+};
+
+// What runs jobs. The queue gives it every job it accepts, in order, and `ended` is to be
+// called once the job has run (or was skipped, cancelled while it waited).
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  virtual void start(std::shared_ptr<Job> job, std::function<void()> ended) = 0;
+  // Jobs that run at once.
+  virtual int slots() const = 0;
+  // Drops the jobs not started (the queue has cancelled them) and waits for the running ones.
+  virtual void stop() = 0;
+};
+
+// Threads of this process, each running one job at a time, oldest job first.
+class LocalPool final : public Executor {
+ public:
+  explicit LocalPool(int threads);  // <= 0: one per core
+  ~LocalPool() override;            // stop()
+  void start(std::shared_ptr<Job> job, std::function<void()> ended) override;
+  int slots() const override { return slots_; }
+  void stop() override;
+
+ private:
+  void work();
+
+  int slots_ = 0;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  std::deque<std::pair<std::shared_ptr<Job>, std::function<void()>>> pending_;
+  std::vector<std::thread> threads_;
+};
+
+struct QueueLimits {
+  std::size_t max_queued = 256;  // jobs waiting to start; submissions past it are refused
+  std::size_t max_kept = 512;    // finished jobs listed (the oldest are forgotten first)
+  std::size_t max_kept_bytes = std::numeric_limits<std::size_t>::max();  // their bytes()
+};
+
+class JobQueue {
+ public:
+  // `noun` names the jobs in messages ("runs"); ids are `id_prefix` and a serial number.
+  JobQueue(std::string noun, std::string id_prefix, const QueueLimits& limits,
+           std::unique_ptr<Executor> executor);
+  ~JobQueue();  // shutdown()
+
+  std::string newId();
+  // Accepts every job (queued, ids from newId) or none: throws JobRefused, 429 when they do
+  // not fit, 503 once shut down.
+  void submit(const std::vector<std::shared_ptr<Job>>& jobs);
+  std::shared_ptr<Job> find(const std::string& id) const;
+  std::vector<std::shared_ptr<Job>> list() const;  // oldest first
+  int slots() const { return executor_->slots(); }
+  const QueueLimits& limits() const { return limits_; }
+  // Cancels every job and stops the executor. Later submissions get 503.
+  void shutdown();
+
+ private:
+  void forgetOld();  // with m_ held
+
+  const std::string noun_, prefix_;
+  const QueueLimits limits_;
+  std::unique_ptr<Executor> executor_;
+  mutable std::mutex m_;
+  bool stopping_ = false;
+  long next_id_ = 1;
+  std::map<std::string, std::shared_ptr<Job>> jobs_;
+  std::deque<std::string> order_;  // ids, oldest first
+};
+
+}  // namespace flexmbd::server

@@ -1,0 +1,35 @@
+// The render loop: draws the frame under the playback cursor (or the newest), keeps the time
+// label and slider in step, and measures the page's render and frame rates (app.stats).
+import { app, $ } from './app.js';
+
+let fpsCount = 0, fpsSince = performance.now(), framesSince = 0;
+
+function loop() {
+  const viewer = app.viewer;
+  const n = app.frames.length;
+  const i = app.cursor < 0 ? n - 1 : Math.min(app.cursor, n - 1);
+  if (i >= 0 && (app.newFrame || viewer.modeAnimation)) {
+    const f = app.frames[i];
+    viewer.setFrame(f.q, f.t);
+    app.shown = f;
+    $('time').textContent = `t = ${f.t.toFixed(3)} s`;
+    const slider = $('slider');
+    slider.max = String(Math.max(0, n - 1));
+    if (app.cursor < 0) slider.value = String(i);
+    app.newFrame = false;
+    if (app.needFit) { viewer.fit(); app.needFit = false; }
+  }
+  viewer.render();
+  ++fpsCount;
+  const now = performance.now();
+  if (now - fpsSince > 1000) {
+    app.stats.fps = (1000 * fpsCount) / (now - fpsSince);
+    app.stats.frameRate = (1000 * (app.stats.framesReceived - framesSince)) / (now - fpsSince);
+    framesSince = app.stats.framesReceived;
+    fpsCount = 0;
+    fpsSince = now;
+  }
+  requestAnimationFrame(loop);
+}
+
+export function startRenderLoop() { requestAnimationFrame(loop); }
