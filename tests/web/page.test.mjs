@@ -73,9 +73,13 @@ test('the page loads, lists the models and shows the default model at once', asy
 test('the seed scenes play, frames arrive, and the page keeps its frame rate', async () => {
   const rates = [];
   for (const name of ['seed-modal-beam', 'seed-flexible-cantilever', 'seed-modal-beam-ancf']) {
+    // A new run: re-selecting the model shown (the first one) must not pass on the old run's
+    // scene and status, whose stream has long ended.
+    const previous = await page.evaluate(() => window.flexmbd.run);
     await page.selectOption('#model-select', name);
-    await until((n) => window.flexmbd.model === n && window.flexmbd.scene?.model === n &&
-                       window.flexmbd.runStatus?.status === 'done', name);
+    await until(([n, r]) => window.flexmbd.model === n && window.flexmbd.run !== r &&
+                            window.flexmbd.scene?.model === n &&
+                            window.flexmbd.runStatus?.status === 'done', [name, previous]);
     // Replayed from t = 0 in real time.
     await page.click('#restart');
     await until(() => window.flexmbd.frames.length > 0);
