@@ -73,7 +73,8 @@ class Job {
   // The work. Returns how it ended (done, failed or cancelled); `cancel` turns true when
   // the job is asked to stop.
   virtual JobStatus execute(const std::atomic<bool>& cancel) = 0;
-  // A queued job was cancelled: it will never execute.
+  // A queued job was cancelled: it will never execute. Called with the job's lock held (a
+  // reader of state() then sees what it records): it must not call state().
   virtual void cancelledWhileQueued() {}
   // After every change of state().
   virtual void changed() {}
