@@ -147,6 +147,11 @@ test('a value is edited, saved and rerun; a bad value is refused at its path; th
 test('a beam switches formulation from the page and the runs compare in one plot', async () => {
   await page.selectOption('#model-select', 'seed-modal-beam');
   await until(() => window.flexmbd.scene?.model === 'seed-modal-beam');
+  // The select offers exactly the server's beam formulations (GET /api/schema).
+  const schema = await (await fetch(`${server.url}/api/schema`)).json();
+  const offered = await page.$$eval('#formulations select option', (os) => os.map((o) => o.value));
+  assert.deepEqual(offered, schema.formulations.filter((f) => f.body_types.includes('beam')).map((f) => f.name));
+  assert.ok(offered.includes('ancf-cable') && offered.includes('modal'));
   await page.selectOption('#formulations select', 'ancf-cable');
   await page.click('#run');
   await until(() => window.flexmbd.scene?.bodies?.[0]?.formulation === 'ancf-cable' &&

@@ -3,6 +3,7 @@
 // status line.
 export const app = {
   config: null,
+  formulations: [],     // GET /api/schema's "formulations": {name, body_types, count_key, drawing}
   models: [],
   model: null,          // selected model name
   run: null,            // current run id

@@ -1,5 +1,6 @@
 // The model editor (CodeMirror): its text, the model's problems listed with their paths (a
-// click shows the key in the editor), and one formulation select per beam and plate.
+// click shows the key in the editor), and one formulation select per beam and plate (the
+// server's formulations for its type, app.formulations).
 import { EditorView, basicSetup } from 'codemirror';
 import { json as jsonLanguage } from '@codemirror/lang-json';
 import { app, $ } from './app.js';
@@ -62,7 +63,8 @@ export function buildFormulationControls() {
     if (b.type !== 'beam' && b.type !== 'plate') continue;
     const label = document.createElement('label');
     const sel = document.createElement('select');
-    const types = b.type === 'beam' ? ['rigid', 'modal', 'ancf-cable', 'ancf-beam'] : ['rigid', 'modal', 'ancf-plate'];
+    // The formulations the server has for this body type (GET /api/schema, "formulations").
+    const types = app.formulations.filter((f) => f.body_types.includes(b.type)).map((f) => f.name);
     for (const t of types) sel.append(new Option(t, t));
     sel.value = b.formulation?.type ?? 'rigid';
     sel.dataset.body = b.name;

@@ -24,6 +24,8 @@ app.viewer = new Viewer($('view'));
 (async () => {
   const c = await api('/api/config');
   app.config = c.body;
+  const schema = await api('/api/schema');
+  app.formulations = schema.body?.formulations ?? [];
   await loadModels();
   const params = new URLSearchParams(location.search);
   app.speed = params.get('speed') ?? '1';

@@ -22,7 +22,7 @@ export function buildModes(scene) {
   div.innerHTML = '';
   viewer.modeAnimation = null;
   for (const b of scene.bodies) {
-    if (b.formulation !== 'modal' || !b.modes) continue;
+    if (b.drawing !== 'modal-mesh' || !b.modes) continue;
     const h = document.createElement('div');
     h.textContent = b.name;
     div.append(h);
