@@ -148,7 +148,7 @@ test('a beam switches formulation from the page and the runs compare in one plot
   await page.selectOption('#model-select', 'seed-modal-beam');
   await until(() => window.flexmbd.scene?.model === 'seed-modal-beam');
   // The select offers exactly the server's beam formulations (GET /api/schema).
-  const schema = await (await fetch(`${server.url}/api/schema`)).json();
+  const schema = await (await fetch(new URL("/api/schema", server.url))).json();
   const offered = await page.$$eval('#formulations select option', (os) => os.map((o) => o.value));
   assert.deepEqual(offered, schema.formulations.filter((f) => f.body_types.includes('beam')).map((f) => f.name));
   assert.ok(offered.includes('ancf-cable') && offered.includes('modal'));
