@@ -9,20 +9,19 @@
 #include "bodies/ancf/cable_element.h"
 #include "bodies/ancf/plate_element.h"
 #include "io/model_io.h"
+#include "model_loader.h"
 #include "simulation.h"
 
 namespace flexmbd {
 namespace {
 
-std::unique_ptr<Simulation> fromText(std::string text, const std::string& integrator,
-                                     const std::string& file) {
-  spec::Model model;
-  auto issues = io::applyOverrides(text, {{"solver.integrator", "\"" + integrator + "\""}});
-  if (issues.empty()) issues = io::parseModel(text, model);
-  std::unique_ptr<Simulation> sim;
-  if (issues.empty()) sim = Simulation::create(model, issues);
-  if (!issues.empty()) throw std::runtime_error(file + ": " + issues[0].message);
-  return sim;
+// Loads a scene with `sets` and then its integrator overridden.
+std::unique_ptr<Simulation> fromText(const std::string& text, const std::string& integrator,
+                                     const std::string& file, io::Overrides sets = {}) {
+  sets.emplace_back("solver.integrator", "\"" + integrator + "\"");
+  LoadedModel loaded = loadModel(text, FLEXMBD_MODELS_DIR, sets);
+  if (!loaded.ok()) throw std::runtime_error(file + ": " + loaded.issues[0].message);
+  return std::move(loaded.sim);
 }
 
 std::unique_ptr<Simulation> load(const std::string& file, const std::string& integrator) {
@@ -71,9 +70,8 @@ void stepScene(benchmark::State& st, const std::string& file, const std::string&
 // A scene file with --set style overrides.
 void stepSceneWith(benchmark::State& st, const std::string& file,
                    std::vector<std::pair<std::string, std::string>> sets) {
-  std::string text = io::readFile(std::string(FLEXMBD_MODELS_DIR) + "/" + file);
-  io::applyOverrides(text, sets);
-  stepSimulation(st, fromText(text, "hht", file), "hht");
+  const std::string text = io::readFile(std::string(FLEXMBD_MODELS_DIR) + "/" + file);
+  stepSimulation(st, fromText(text, "hht", file, std::move(sets)), "hht");
 }
 
 // The cable cantilever with range(0) elements over a fixed window of steps, so that every mesh

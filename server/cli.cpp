@@ -17,6 +17,7 @@
 #include "io/csv.h"
 #include "io/model_files.h"
 #include "io/model_io.h"
+#include "model_loader.h"
 #include "model_store.h"
 #include "rest.h"
 #include "simulation.h"
@@ -31,7 +32,7 @@ struct Loaded {
   spec::Model model;
 };
 
-// Reads, overrides, parses and compiles MODEL; prints every problem as "FILE: path: message".
+// Reads, parses, overrides and compiles MODEL; prints every problem as "FILE: path: message".
 bool load(const std::string& file, const std::vector<std::pair<std::string, std::string>>& sets,
           Loaded& out) {
   std::vector<spec::Issue> issues;
@@ -41,10 +42,12 @@ bool load(const std::string& file, const std::vector<std::pair<std::string, std:
   } catch (const std::exception& e) {
     issues.push_back({"", e.what()});
   }
-  if (issues.empty() && !sets.empty()) issues = io::applyOverrides(text, sets);
-  if (issues.empty()) issues = io::parseModel(text, out.model);
-  if (issues.empty()) issues = io::loadReferencedFiles(out.model, io::directoryOf(file));
-  if (issues.empty()) out.sim = Simulation::create(out.model, issues);
+  if (issues.empty()) {
+    LoadedModel loaded = loadModel(text, io::directoryOf(file), sets);
+    issues = std::move(loaded.issues);
+    out.model = std::move(loaded.spec);
+    out.sim = std::move(loaded.sim);
+  }
   for (const auto& i : issues)
     std::cerr << file << ": " << (i.path.empty() ? "" : i.path + ": ") << i.message << "\n";
   return issues.empty();

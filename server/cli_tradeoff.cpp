@@ -10,6 +10,8 @@
 #include "io/csv.h"
 #include "io/model_files.h"
 #include "io/model_io.h"
+#include "io/tradeoff_plan_io.h"
+#include "model_loader.h"
 #include "tradeoff.h"
 
 namespace flexmbd::cli {
@@ -54,7 +56,7 @@ bool writeFile(const std::string& path, const std::string& text) {
 int tradeoff(const std::vector<std::string>& args) {
   std::string file, out, json_out, svg_out, plan_file, reference_file;
   bool quiet = false;
-  server::TradeoffPlan plan;
+  TradeoffPlan plan;
   auto value = [&](size_t& i) { return optionValue(args, i); };
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -82,10 +84,10 @@ int tradeoff(const std::vector<std::string>& args) {
       const std::string kv = value(i);
       const auto eq = kv.find('=');
       if (eq == std::string::npos || eq == 0) throw UsageError("--formulation needs BODY=F1,F2,...");
-      std::vector<std::string> list;
+      std::vector<FormulationChoice> list;
       for (const std::string& f : splitList(kv.substr(eq + 1))) {
         try {
-          list.push_back(server::formulationFromShorthand(f));
+          list.push_back(io::formulationChoice(f));
         } catch (const std::invalid_argument& e) {
           throw UsageError("--formulation " + kv.substr(0, eq) + ": " + e.what());
         }
@@ -105,17 +107,18 @@ int tradeoff(const std::vector<std::string>& args) {
   try {
     text = io::readFile(file);
     if (!plan_file.empty()) {
-      const auto j = nlohmann::json::parse(io::readFile(plan_file), nullptr, false);
-      server::TradeoffPlan from_file;
-      if (j.is_discarded()) issues.push_back({"", plan_file + ": not valid JSON"});
-      else if (server::planFromJson(j, from_file, issues)) {
+      TradeoffPlan from_file;
+      std::vector<spec::Issue> found;
+      const bool read = io::readTradeoffPlan(io::readFile(plan_file), from_file, found);
+      for (auto& i : found)
+        issues.push_back({i.path, i.path.empty() ? plan_file + ": " + i.message : i.message});
+      if (read) {
         if (plan.integrators.empty()) plan.integrators = from_file.integrators;
         if (plan.steps.empty()) plan.steps = from_file.steps;
         if (plan.rtols.empty()) plan.rtols = from_file.rtols;
         if (plan.sensors.empty()) plan.sensors = from_file.sensors;
         if (plan.formulations.empty()) plan.formulations = from_file.formulations;
-        if (!j.contains("tolerance") || plan.tolerance == server::TradeoffPlan{}.tolerance)
-          plan.tolerance = j.contains("tolerance") ? from_file.tolerance : plan.tolerance;
+        if (plan.tolerance == TradeoffPlan{}.tolerance) plan.tolerance = from_file.tolerance;
         if (plan.reference_integrator.empty()) plan.reference_integrator = from_file.reference_integrator;
         if (plan.reference_step <= 0) plan.reference_step = from_file.reference_step;
         if (!plan.reference_rtol) plan.reference_rtol = from_file.reference_rtol;
@@ -128,10 +131,15 @@ int tradeoff(const std::vector<std::string>& args) {
   } catch (const std::exception& e) {
     issues.push_back({"", e.what()});
   }
-  server::TradeoffReport report;
+  TradeoffReport report;
   const bool tty = !quiet && isatty(2);
+  LoadedModel model;
+  if (issues.empty()) {
+    model = loadModel(text, io::directoryOf(file), {}, Compile::No);
+    issues = model.issues;
+  }
   if (issues.empty())
-    server::runTradeoff(text, io::directoryOf(file), plan, report, issues,
+    runTradeoff(model.spec, io::directoryOf(file), plan, report, issues,
                         [&](int done, int total, const std::string& running) {
                           if (quiet) return;
                           std::fprintf(stderr, tty ? "\r  [%d/%d] %-70.70s" : "  [%d/%d] %s\n",
@@ -169,7 +177,7 @@ int tradeoff(const std::vector<std::string>& args) {
               << report.tolerance << ": " << report.verdict << "\n";
     for (double tol : {1e-2, 1e-3})
       if (tol != report.tolerance)
-        std::cerr << "  within " << tol << ": " << server::verdictWithin(report, tol) << "\n";
+        std::cerr << "  within " << tol << ": " << verdictWithin(report, tol) << "\n";
   }
   nlohmann::ordered_json summary{{"status", report.cancelled ? "cancelled" : "ok"},
                                  {"runs", report.rows.size()},

@@ -3,8 +3,11 @@
 #include "io/model_files.h"
 #include "io/model_io.h"
 #include "io/model_schema.h"
+#include "io/tradeoff_plan_io.h"
+#include "model_loader.h"
 #include "simulation.h"
 #include "tradeoff_jobs.h"
+#include "util/cartesian.h"
 
 #include "rest.h"
 
@@ -35,11 +38,7 @@ void error(httplib::Response& res, int status, const std::string& message) {
 
 // Every problem of a model text (parse, referenced files, compile), with its JSON path.
 std::vector<spec::Issue> validate(const std::string& text, const std::string& models_dir) {
-  spec::Model model;
-  std::vector<spec::Issue> issues = io::parseModel(text, model);
-  if (issues.empty()) issues = io::loadReferencedFiles(model, models_dir);
-  if (issues.empty()) Simulation::create(model, issues);
-  return issues;
+  return loadModel(text, models_dir).issues;
 }
 
 // {"name", "description", "bodies"} of a stored model; a file that is not JSON gets an
@@ -125,13 +124,14 @@ struct RestServer::Impl {
   void runRoutes();
   void batchRoutes();
   void tradeoffRoutes();
-  // The model text of a run request ({"model": name or object, "set": {...}}) with the
-  // overrides applied; false with the reply set when the request cannot run.
-  bool modelText(const json& body, std::string& text, std::string& name, httplib::Response& res);
-  // Prepares (compiles) one run; issues when the model is invalid.
+  // The model text of a run request ({"model": name or object, "set": {...}}) and its
+  // overrides; false with the reply set when the request cannot run.
+  bool modelText(const json& body, std::string& text, std::string& name, io::Overrides& sets,
+                 httplib::Response& res);
+  // Loads (with its overrides) and compiles one run; issues when the model is invalid.
   std::shared_ptr<Run> prepare(const std::string& text, const std::string& name,
-                               std::vector<spec::Issue>& issues) {
-    return runs.prepare(text, options.models, name, issues);
+                               const io::Overrides& sets, std::vector<spec::Issue>& issues) {
+    return runs.prepare(loadModel(text, options.models, sets), name, issues);
   }
   bool enqueue(const std::vector<std::shared_ptr<Run>>& list, httplib::Response& res) {
     try {
@@ -229,7 +229,7 @@ void RestServer::Impl::routes() {
 }
 
 bool RestServer::Impl::modelText(const json& body, std::string& text, std::string& name,
-                                 httplib::Response& res) {
+                                 io::Overrides& sets, httplib::Response& res) {
   if (!body.contains("model")) {
     error(res, 400, "model: is required (a stored model's name or a model object)");
     return false;
@@ -261,13 +261,7 @@ bool RestServer::Impl::modelText(const json& body, std::string& text, std::strin
       error(res, 400, "set: must be an object {\"path\": value}");
       return false;
     }
-    std::vector<std::pair<std::string, std::string>> sets;
     for (auto it = set.begin(); it != set.end(); ++it) sets.emplace_back(it.key(), it.value().dump());
-    const std::vector<spec::Issue> issues = io::applyOverrides(text, sets);
-    if (!issues.empty()) {
-      reply(res, 400, json{{"errors", issuesJson(issues)}});
-      return false;
-    }
   }
   return true;
 }
@@ -289,9 +283,10 @@ void RestServer::Impl::runRoutes() {
       if (it.key() != "model" && it.key() != "set")
         return error(res, 400, it.key() + ": unknown key (a run takes model and set)");
     std::string text, name;
-    if (!modelText(body, text, name, res)) return;
+    io::Overrides sets;
+    if (!modelText(body, text, name, sets, res)) return;
     std::vector<spec::Issue> issues;
-    const auto run = prepare(text, name, issues);
+    const auto run = prepare(text, name, sets, issues);
     if (!run) return reply(res, 400, json{{"errors", issuesJson(issues)}});
     if (!enqueue({run}, res)) return;
     reply(res, 202, statusJson(run->status()));
@@ -369,7 +364,8 @@ void RestServer::Impl::batchRoutes() {
                                    " runs (the server's queue limit)");
     }
     std::string text, name;
-    if (!modelText(body, text, name, res)) return;
+    io::Overrides sets;
+    if (!modelText(body, text, name, sets, res)) return;
     batch.model = name;
     if (body.contains("sensors")) {
       const json& cols = body["sensors"];
@@ -377,23 +373,23 @@ void RestServer::Impl::batchRoutes() {
         return error(res, 400, "sensors: must be an array of sensor or column names");
       for (const auto& c : cols) batch.columns.push_back(c.get<std::string>());
     }
-    // The cartesian product, the last path varying fastest; all valid or nothing queued.
+    // The model read once; each run a variant of its spec (the cartesian product, the last
+    // path varying fastest), compiled once; all valid or nothing queued.
+    const LoadedModel base = loadModel(text, options.models, sets, Compile::No);
     std::vector<std::shared_ptr<Run>> list;
     json errors = json::array();
-    for (std::size_t k = 0; k < count; ++k) {
-      std::vector<std::pair<std::string, std::string>> sets;
+    const auto combinations = cartesianProduct(axes);
+    for (std::size_t k = 0; k < combinations.size(); ++k) {
+      io::Overrides run_sets;
       std::vector<std::string> values;
-      std::size_t rest = k;
-      for (std::size_t a = axes.size(); a-- > 0;) {
-        const json& v = axes[a][rest % axes[a].size()];
-        rest /= axes[a].size();
-        sets.emplace(sets.begin(), batch.paths[a], v.dump());
-        values.insert(values.begin(), v.dump());
+      for (std::size_t a = 0; a < axes.size(); ++a) {
+        run_sets.emplace_back(batch.paths[a], combinations[k][a].dump());
+        values.push_back(combinations[k][a].dump());
       }
-      std::string run_text = text;
-      std::vector<spec::Issue> issues = io::applyOverrides(run_text, sets);
+      std::vector<spec::Issue> issues = base.issues;
       std::shared_ptr<Run> run;
-      if (issues.empty()) run = prepare(run_text, name, issues);
+      if (issues.empty())
+        run = runs.prepare(loadVariant(base.spec, options.models, run_sets), name, issues);
       for (const auto& i : issues)
         errors.push_back({{"run", k}, {"path", i.path}, {"message", i.message}});
       if (run) list.push_back(run);
@@ -480,15 +476,17 @@ void RestServer::Impl::tradeoffRoutes() {
     json body;
     if (!bodyObject(req, res, body)) return;
     std::string text, name;
-    if (!modelText(body, text, name, res)) return;
-    nlohmann::json plan_json = nlohmann::json::parse(req.body);
-    plan_json.erase("model");
-    plan_json.erase("set");  // applied by modelText
+    io::Overrides sets;
+    if (!modelText(body, text, name, sets, res)) return;
     TradeoffPlan plan;
     std::vector<spec::Issue> issues;
     std::shared_ptr<PreparedTradeoff> prepared;
-    if (planFromJson(plan_json, plan, issues))
-      prepared = prepareTradeoff(text, options.models, plan, issues);
+    if (io::readTradeoffPlan(req.body, plan, issues)) {
+      plan.sets = sets;  // the request's "set", applied to every run
+      const LoadedModel model = loadModel(text, options.models, {}, Compile::No);
+      issues = model.issues;
+      if (model.ok()) prepared = prepareTradeoff(model.spec, options.models, plan, issues);
+    }
     if (!prepared) return reply(res, 400, json{{"errors", issuesJson(issues)}});
     const int total = tradeoffRuns(*prepared);
     const std::string id = tradeoffs.submit(std::move(prepared), name);

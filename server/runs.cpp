@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/model_files.h"
-#include "io/model_io.h"
+#include "model_loader.h"
 #include "scene.h"
 #include "simulation.h"
 #include "util/cpu_clock.h"
@@ -168,13 +167,16 @@ RunManager::~RunManager() { shutdown(); }
 std::shared_ptr<Run> RunManager::prepare(const std::string& text, const std::string& base_dir,
                                          const std::string& model_name,
                                          std::vector<spec::Issue>& issues, bool live) {
-  spec::Model model;
-  issues = io::parseModel(text, model);
-  if (issues.empty()) issues = io::loadReferencedFiles(model, base_dir);
-  if (!issues.empty()) return nullptr;
+  return prepare(loadModel(text, base_dir), model_name, issues, live);
+}
+
+std::shared_ptr<Run> RunManager::prepare(LoadedModel loaded, const std::string& model_name,
+                                         std::vector<spec::Issue>& issues, bool live) {
+  issues = std::move(loaded.issues);
+  if (!issues.empty() || !loaded.sim) return nullptr;
+  const spec::Model& model = loaded.spec;
   const spec::Solver& so = model.solver;
-  std::unique_ptr<Simulation> sim = Simulation::create(model, issues);
-  if (!sim) return nullptr;
+  std::unique_ptr<Simulation> sim = std::move(loaded.sim);
   if (so.analysis != "static") {
     const double rows = std::floor(so.t_end / std::max(so.output_step.value_or(so.step), so.step)) + 2;
     const double width = static_cast<double>(sim->columns().size() + 1);

@@ -21,6 +21,7 @@
 #include "model/spec.h"
 
 namespace flexmbd {
+struct LoadedModel;  // model_loader.h
 class Simulation;
 }
 
@@ -138,6 +139,10 @@ class RunManager {
   std::shared_ptr<Run> prepare(const std::string& text, const std::string& base_dir,
                                const std::string& model_name, std::vector<spec::Issue>& issues,
                                bool live = false);
+  // The same for a model already loaded and compiled (model_loader.h); its problems, if any,
+  // are returned as they are.
+  std::shared_ptr<Run> prepare(LoadedModel loaded, const std::string& model_name,
+                               std::vector<spec::Issue>& issues, bool live = false);
   // Queues prepared runs all together, or none: throws RunRefused when they do not fit.
   void enqueue(const std::vector<std::shared_ptr<Run>>& runs);
   std::shared_ptr<Batch> addBatch(Batch batch);

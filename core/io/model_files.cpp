@@ -18,7 +18,7 @@ std::vector<spec::Issue> loadReferencedFiles(spec::Model& model, const std::stri
   std::vector<spec::Issue> issues;
   for (spec::Body& b : model.bodies) {
     spec::Formulation& f = b.formulation;
-    if (f.type != "modal" || f.modes_file.empty()) continue;
+    if (f.type != "modal" || f.modes_file.empty() || f.modes_data) continue;
     const std::string where = b.path + ".formulation.modes_file";
     const std::string file =
         f.modes_file.front() == '/' ? f.modes_file : base_dir + "/" + f.modes_file;

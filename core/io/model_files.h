@@ -10,7 +10,7 @@
 namespace flexmbd::io {
 
 // Reads and parses every body's modes_file, relative to base_dir unless absolute, into its
-// formulation's modes_data. Returns every problem, each with the body's path and the file's
+// formulation's modes_data (bodies that hold their data already are skipped). Returns every problem, each with the body's path and the file's
 // own path inside it ("bodies.rod.formulation.modes_file: rod.json: nodes[3].mass: ...").
 // Does not throw.
 std::vector<spec::Issue> loadReferencedFiles(spec::Model& model, const std::string& base_dir);

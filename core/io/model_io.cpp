@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "io/model_io_tables.h"
+#include "io/model_json.h"
 
 namespace flexmbd::io {
 
@@ -116,15 +117,15 @@ void applyOverride(Json& doc, const std::string& path, const std::string& value,
 
 }  // namespace
 
-}  // namespace detail
+void applyOverrides(Json& doc, const std::vector<std::pair<std::string, std::string>>& sets,
+                    Issues& issues) {
+  for (const auto& [path, value] : sets) applyOverride(doc, path, value, issues);
+}
 
-std::vector<spec::Issue> parseModel(const std::string& text, spec::Model& out) {
-  using namespace detail;
+Issues readModel(const Json& doc, spec::Model& out) {
   out = spec::Model{};
   Issues issues;
   try {
-    Json doc;
-    if (!parseDocument(text, doc, issues)) return issues;
     if (!doc.is_object()) {
       issues.push_back({"", "the model must be a JSON object"});
       return issues;
@@ -137,8 +138,52 @@ std::vector<spec::Issue> parseModel(const std::string& text, spec::Model& out) {
   return issues;
 }
 
-std::vector<spec::Issue> applyOverrides(
-    std::string& text, const std::vector<std::pair<std::string, std::string>>& sets) {
+}  // namespace detail
+
+namespace {
+
+// Hands the modes read for `from`'s bodies to the bodies of `to` that name the same file.
+void keepModesData(const spec::Model& from, spec::Model& to) {
+  for (spec::Body& b : to.bodies) {
+    for (const spec::Body& old : from.bodies) {
+      if (old.name == b.name && old.formulation.modes_file == b.formulation.modes_file &&
+          b.formulation.type == "modal")
+        b.formulation.modes_data = old.formulation.modes_data;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<spec::Issue> parseModel(const std::string& text, spec::Model& out) {
+  out = spec::Model{};
+  detail::Issues issues;
+  detail::Json doc;
+  if (!detail::parseDocument(text, doc, issues)) return issues;
+  detail::Issues found = detail::readModel(doc, out);
+  issues.insert(issues.end(), found.begin(), found.end());
+  return issues;
+}
+
+std::vector<spec::Issue> applyOverrides(spec::Model& model, const Overrides& sets) {
+  using namespace detail;
+  Issues issues;
+  try {
+    Json doc = modelJson(model);
+    applyOverrides(doc, sets, issues);
+    if (!issues.empty()) return issues;
+    spec::Model changed;
+    issues = readModel(doc, changed);
+    if (!issues.empty()) return issues;
+    keepModesData(model, changed);
+    model = std::move(changed);
+  } catch (const std::exception& e) {
+    issues.push_back({"", std::string("internal error while applying overrides: ") + e.what()});
+  }
+  return issues;
+}
+
+std::vector<spec::Issue> applyOverrides(std::string& text, const Overrides& sets) {
   using namespace detail;
   Issues issues;
   try {
@@ -148,7 +193,7 @@ std::vector<spec::Issue> applyOverrides(
       issues.push_back({"", "the model must be a JSON object"});
       return issues;
     }
-    for (const auto& [path, value] : sets) applyOverride(doc, path, value, issues);
+    applyOverrides(doc, sets, issues);
     if (issues.empty()) text = doc.dump(2);
   } catch (const std::exception& e) {
     issues.push_back({"", std::string("internal error while applying overrides: ") + e.what()});

@@ -17,13 +17,22 @@ namespace flexmbd::io {
 // bad input.
 std::vector<spec::Issue> parseModel(const std::string& text, spec::Model& out);
 
-// Applies --set overrides, each (PATH, VALUE) as written on the command line, to model text.
-// PATH is dotted; inside bodies, joints, forces and sensors a segment selects an item by
-// `name` (or by index "0", "1", ...). VALUE is read as JSON when it parses, else as a string.
-// Returns every problem (a path that names nothing, a model that is not valid JSON); on
-// success `text` is replaced by the new JSON text, otherwise it is left untouched.
-std::vector<spec::Issue> applyOverrides(
-    std::string& text, const std::vector<std::pair<std::string, std::string>>& sets);
+// --set overrides, each (PATH, VALUE) as written on the command line.
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+// Applies overrides to a spec: PATH is dotted; inside bodies, joints, forces and sensors a
+// segment selects an item by `name` (or by index "0", "1", ...). The path must name a key of
+// the model as io::writeModel writes it, or a new key of an object there. VALUE is read as
+// JSON when it parses, else as a string. Returns every problem (a path that names nothing,
+// then what the changed model breaks, with paths); on success `model` is replaced by the
+// changed one (modes read from files kept for bodies whose modes_file is unchanged),
+// otherwise it is left untouched.
+std::vector<spec::Issue> applyOverrides(spec::Model& model, const Overrides& sets);
+
+// The same on model text, before it is parsed (the text need not be a valid model, only
+// JSON): for tests that derive inline models. On success `text` is replaced by the new JSON
+// text; a path that names nothing or text that is not JSON leaves it untouched.
+std::vector<spec::Issue> applyOverrides(std::string& text, const Overrides& sets);
 
 // Reads a whole file. Throws std::runtime_error naming the file and the reason when it cannot
 // be read.

@@ -6,6 +6,7 @@
 
 #include "io/csv.h"
 #include "io/model_io.h"
+#include "model_loader.h"
 #include "simulation.h"
 
 namespace flexmbd {
@@ -26,11 +27,9 @@ std::string cantilever(const std::string& formulation, double E, double t_end = 
 }
 
 RunResult run(const std::string& text) {
-  spec::Model m;
-  EXPECT_TRUE(io::parseModel(text, m).empty());
-  std::vector<spec::Issue> errors;
-  auto sim = Simulation::create(m, errors);
-  EXPECT_TRUE(sim) << (errors.empty() ? "" : errors[0].message);
+  LoadedModel m = loadModel(text, ".");
+  auto sim = std::move(m.sim);
+  EXPECT_TRUE(sim) << (m.ok() ? "" : m.issues[0].message);
   return sim->run([](double, const std::vector<double>&) {});
 }
 

@@ -8,17 +8,16 @@
 #include "analysis/stiffest_mode.h"
 #include "bodies/modal/modal_body.h"
 #include "io/model_io.h"
+#include "model_loader.h"
 #include "simulation.h"
 
 namespace flexmbd {
 namespace {
 
 std::unique_ptr<Simulation> compile(const std::string& text) {
-  spec::Model m;
-  const auto issues = io::parseModel(text, m);
-  EXPECT_TRUE(issues.empty()) << (issues.empty() ? "" : issues[0].path + ": " + issues[0].message);
-  std::vector<spec::Issue> errors;
-  return Simulation::create(m, errors);
+  LoadedModel m = loadModel(text, ".");
+  EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.issues[0].path + ": " + m.issues[0].message);
+  return std::move(m.sim);
 }
 
 double estimate(Simulation& sim) {

@@ -12,23 +12,20 @@
 
 #include "io/model_files.h"
 #include "io/model_io.h"
+#include "model_loader.h"
 #include "simulation.h"
 
 namespace flexmbd::test {
 
 // Parses and compiles an inline model; throws with every problem if it is invalid.
 inline std::unique_ptr<Simulation> build(const std::string& json) {
-  spec::Model model;
-  std::vector<spec::Issue> issues = io::parseModel(json, model);
-  if (issues.empty()) issues = io::loadReferencedFiles(model, FLEXMBD_MODELS_DIR);
-  std::unique_ptr<Simulation> sim;
-  if (issues.empty()) sim = Simulation::create(model, issues);
-  if (!issues.empty()) {
+  LoadedModel loaded = loadModel(json, FLEXMBD_MODELS_DIR);
+  if (!loaded.ok()) {
     std::string msg;
-    for (const auto& i : issues) msg += i.path + ": " + i.message + "\n";
+    for (const auto& i : loaded.issues) msg += i.path + ": " + i.message + "\n";
     throw std::runtime_error(msg);
   }
-  return sim;
+  return std::move(loaded.sim);
 }
 
 // Central-difference Jacobian of f: R^n -> R^k at x.
