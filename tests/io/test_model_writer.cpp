@@ -164,7 +164,8 @@ std::function<json(const json&)> inBody(json body, std::vector<std::string> keys
   };
 }
 
-// A model with bodies b, c (rigid), beam, beam2 (beams), plate; joint j; and `list` = [obj].
+// A model with bodies b, c (rigid), beam, beam2 (beams), plate; joints j, j2; and `list` =
+// [obj] (the only joint when `list` is "joints").
 std::function<json(const json&)> inList(const std::string& list) {
   return [list](const json& obj) {
     json beam2 = kBeam;
@@ -172,6 +173,8 @@ std::function<json(const json&)> inList(const std::string& list) {
     json m = withBodies({kRigid, kRigid2, kBeam, beam2, kPlate});
     m["joints"] = json::array();
     m["joints"].push_back({{"name", "j"}, {"type", "spherical"}, {"a", {{"body", "b"}}},
+                           {"b", {{"body", "ground"}}}});
+    m["joints"].push_back({{"name", "j2"}, {"type", "spherical"}, {"a", {{"body", "c"}}},
                            {"b", {{"body", "ground"}}}});
     if (list == "joints") m["joints"].clear();
     m[list].push_back(obj);
@@ -265,7 +268,7 @@ std::vector<json> candidates(const json& field) {
     choices.push_back(rest);
     return choices;
   }
-  return {"beam2", "c", "b", "ground", "x1", "modes.json"};
+  return {"beam2", "c", "b", "ground", "j2", "x1", "modes.json"};
 }
 
 // Writes the model parsed from `model`; "" when it is not valid.
