@@ -1,6 +1,5 @@
 // Core headers (Eigen) come before httplib: glibc's <resolv.h> defines _res (DEVELOPERS.md).
 #include "io/csv.h"
-#include "io/model_files.h"
 #include "io/model_io.h"
 #include "io/model_schema.h"
 #include "io/tradeoff_plan_io.h"
