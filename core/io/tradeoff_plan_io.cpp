@@ -1,9 +1,9 @@
 // Trade-off plans from JSON: one table of the plan's keys, read with the model's ObjectReader.
 #include "io/tradeoff_plan_io.h"
 
-#include <set>
 #include <stdexcept>
 
+#include "bodies/registry.h"
 #include "io/model_io_tables.h"
 
 namespace flexmbd::io {
@@ -17,19 +17,6 @@ using SortedJson = nlohmann::json;
 
 std::string itemPath(const std::string& key, std::size_t i) { return indexPath(key, i); }
 
-// A count after "type:" in a shorthand, >= 1.
-int count(const std::string& text, const std::string& n) {
-  std::size_t used = 0;
-  int v = 0;
-  try {
-    v = std::stoi(n, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != n.size() || v < 1) throw std::invalid_argument("'" + text + "': bad count '" + n + "'");
-  return v;
-}
-
 SortedJson shorthandObject(const std::string& text) {
   if (!text.empty() && text.front() == '{') {
     const SortedJson j = SortedJson::parse(text, nullptr, false);
@@ -37,41 +24,22 @@ SortedJson shorthandObject(const std::string& text) {
       throw std::invalid_argument("'" + text + "' is not a formulation object with a \"type\"");
     return j;
   }
-  const auto colon = text.find(':');
-  const std::string type = text.substr(0, colon);
-  static const std::set<std::string> types{"rigid", "modal", "ancf-beam", "ancf-cable", "ancf-plate"};
-  if (!types.count(type))
-    throw std::invalid_argument("unknown formulation '" + type +
-                                "' (rigid, modal:N, ancf-beam:N, ancf-cable:N, ancf-plate:NxM)");
-  SortedJson f{{"type", type}};
-  if (colon == std::string::npos) {
-    if (type != "rigid") throw std::invalid_argument("'" + text + "' needs a count, e.g. " + type + ":4");
-    return f;
-  }
-  const std::string n = text.substr(colon + 1);
-  if (type == "rigid") throw std::invalid_argument("'rigid' takes no count");
-  if (type == "modal") {
-    f["modes"] = count(text, n);
-  } else if (type == "ancf-plate") {
-    const auto x = n.find('x');
-    if (x == std::string::npos) throw std::invalid_argument("'" + text + "': plates need NxM elements");
-    f["elements"] = {count(text, n.substr(0, x)), count(text, n.substr(x + 1))};
-  } else {
-    f["elements"] = count(text, n);
-  }
+  // "modal:4": the formulation's count key from its descriptor (bodies/registry.h).
+  const FormulationShorthand sh = parseFormulationShorthand(text);
+  SortedJson f{{"type", sh.formulation->name}};
+  if (sh.counts.size() == 1) f[sh.formulation->count.key] = sh.counts[0];
+  if (sh.counts.size() == 2) f[sh.formulation->count.key] = {sh.counts[0], sh.counts[1]};
   return f;
 }
 
 // "rigid", "modal:4", "ancf-beam:8", "ancf-plate:4x4".
 std::string label(const SortedJson& f) {
   const std::string type = f.value("type", "?");
-  if (type == "modal" && f.contains("modes")) return "modal:" + f["modes"].dump();
-  if (f.contains("elements")) {
-    const SortedJson& e = f["elements"];
-    if (e.is_array() && e.size() == 2) return type + ":" + e[0].dump() + "x" + e[1].dump();
-    return type + ":" + e.dump();
-  }
-  return type;
+  const FormulationDescriptor* d = findFormulation(type);
+  if (!d || d->count.key.empty() || !f.contains(d->count.key)) return type;
+  const SortedJson& e = f[d->count.key];
+  if (e.is_array() && e.size() == 2) return type + ":" + e[0].dump() + "x" + e[1].dump();
+  return type + ":" + e.dump();
 }
 
 // Fields of the plan, each reading its key with the messages the plan's docs give.
