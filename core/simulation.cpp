@@ -27,6 +27,15 @@ bool isConservative(const spec::Model& m) {
   return true;
 }
 
+// An unknown integrator name is reported before the model's own problems.
+void checkIntegrator(const spec::Model& model, std::vector<spec::Issue>& errors, size_t at) {
+  try {
+    makeIntegrator(model.solver.integrator, IntegratorOptions{});
+  } catch (const std::invalid_argument& e) {
+    errors.insert(errors.begin() + static_cast<long>(at), spec::Issue{"solver.integrator", e.what()});
+  }
+}
+
 std::string at(double t) {
   std::ostringstream s;
   s << "at t = " << t << " s: ";
@@ -38,16 +47,25 @@ std::string at(double t) {
 std::unique_ptr<Simulation> Simulation::create(const spec::Model& model,
                                                std::vector<spec::Issue>& errors) {
   const size_t before = errors.size();
-  try {
-    makeIntegrator(model.solver.integrator, IntegratorOptions{});
-  } catch (const std::invalid_argument& e) {
-    errors.push_back({"solver.integrator", e.what()});
+  std::shared_ptr<const Model> compiled = compileSystem(model, errors);
+  if (!compiled) {
+    checkIntegrator(model, errors, before);
+    return nullptr;
   }
+  return create(std::move(compiled), model, errors);
+}
+
+std::unique_ptr<Simulation> Simulation::create(std::shared_ptr<const Model> compiled,
+                                               const spec::Model& model,
+                                               std::vector<spec::Issue>& errors) {
+  const size_t before = errors.size();
+  checkIntegrator(model, errors, before);
   std::unique_ptr<Simulation> sim(new Simulation());
   sim->model_ = model;
-  sim->system_ = compileSystem(model, errors);
-  if (!sim->system_) return nullptr;
-  sim->sensors_ = std::make_unique<SensorSet>(model, *sim->system_, errors);
+  sim->compiled_ = std::move(compiled);
+  sim->data_ = std::make_unique<Data>(*sim->compiled_);
+  sim->system_ = std::make_unique<SystemDae>(*sim->compiled_, *sim->data_);
+  sim->sensors_ = std::make_unique<SensorSet>(model, *sim->compiled_, errors);
   if (errors.size() > before) return nullptr;
   return sim;
 }
@@ -205,14 +223,14 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
     return r;
   }
   double kin, pot, strain;
-  system_->energies(state_.t, state_.q, state_.v, kin, pot, strain);
+  energies(*compiled_, *data_, state_.t, state_.q, state_.v, kin, pot, strain);
   energy_scale_ = std::max({std::abs(kin) + std::abs(pot) + std::abs(strain), 1.0});
   energy0_ = kin + pot + strain;
   peak_exchange_ = kin + strain;
   conservative_ = isConservative(model_);
   sensors_->sample(*system_, state_, row.data());
   onRow(state_.t, row);
-  FormulationCheck check(model_, *system_);
+  FormulationCheck check(model_, *compiled_);
   check.sample(state_);
 
   for (long k = 1; k <= steps; ++k) {
@@ -229,7 +247,7 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
     }
     // t from the step count in extended precision: no accumulated round-off in t.
     state_.t = static_cast<double>(static_cast<long double>(so.t_end) * k / steps);
-    system_->energies(state_.t, state_.q, state_.v, kin, pot, strain);
+    energies(*compiled_, *data_, state_.t, state_.q, state_.v, kin, pot, strain);
     peak_exchange_ = std::max(peak_exchange_, kin + strain);
     const std::string why = divergence(kin + pot + strain);
     if (!why.empty()) {

@@ -1,5 +1,7 @@
-// The facade: compile a spec, find consistent initial conditions, integrate to t_end,
-// sample the sensors every output_step. The CLI and the server drive runs through this.
+// The facade: compile a spec (or take an already compiled Model), find consistent initial
+// conditions, integrate to t_end, sample the sensors every output_step. The CLI and the server
+// drive runs through this. A Simulation owns its Data: several Simulations of one compiled
+// Model run independently, on several threads at once.
 #pragma once
 
 #include <atomic>
@@ -10,6 +12,8 @@
 
 #include "analysis/formulation_check.h"
 #include "assembly/system.h"
+#include "model/data.h"
+#include "model/model.h"
 #include "integrators/integrator.h"
 #include "model/spec.h"
 #include "sensors/sensors.h"
@@ -42,10 +46,18 @@ class Simulation {
   // Compiles the model; nullptr with every problem in `errors` when it is invalid.
   static std::unique_ptr<Simulation> create(const spec::Model& model,
                                             std::vector<spec::Issue>& errors);
+  // A run of a model compiled from `model` (compileSystem(model, ...)), with its own Data;
+  // nullptr with every problem in `errors`.
+  static std::unique_ptr<Simulation> create(std::shared_ptr<const Model> compiled,
+                                            const spec::Model& model,
+                                            std::vector<spec::Issue>& errors);
 
   const std::vector<std::string>& columns() const { return sensors_->columns(); }
   const spec::Model& model() const { return model_; }
-  MultibodySystem& system() { return *system_; }
+  const Model& compiledModel() const { return *compiled_; }
+  const std::shared_ptr<const Model>& sharedModel() const { return compiled_; }
+  Data& data() { return *data_; }
+  SystemDae& system() { return *system_; }
   const State& state() const { return state_; }
 
   // Runs the analysis. Dynamic: onRow gets the first row at t0 and one per output step;
@@ -65,7 +77,9 @@ class Simulation {
   std::string divergence(double energy) const;
 
   spec::Model model_;
-  std::unique_ptr<MultibodySystem> system_;
+  std::shared_ptr<const Model> compiled_;
+  std::unique_ptr<Data> data_;
+  std::unique_ptr<SystemDae> system_;
   std::unique_ptr<SensorSet> sensors_;
   State state_;
   double energy_scale_ = 1.0;

@@ -155,18 +155,18 @@ int check(const std::vector<std::string>& args) {
   if (args.size() != 1) throw UsageError("check takes one MODEL.json");
   Loaded m;
   if (!load(args[0], {}, m)) return 2;
-  MultibodySystem& sys = m.sim->system();
+  const Model& sys = m.sim->compiledModel();
   std::cout << "model " << m.model.name << ": valid\n";
   std::cout << "bodies:\n";
-  for (const auto& b : sys.bodies())
+  for (const auto& b : sys.bodies)
     if (b->size() > 0)
       std::cout << "  " << b->name() << ": " << b->formulation() << ", " << b->size()
                 << " coordinates\n";
   std::cout << "joints:\n";
-  for (const auto& c : sys.constraints())
+  for (const auto& c : sys.constraints)
     std::cout << "  " << c->name() << ": " << c->type() << ", " << c->rows() << " equations\n";
-  std::cout << "coordinates: " << sys.numCoordinates() << ", constraint equations: "
-            << sys.numConstraints() << " (Euler parameter normalization included)\n";
+  std::cout << "coordinates: " << sys.n << ", constraint equations: "
+            << sys.m << " (Euler parameter normalization included)\n";
   std::cout << "sensor columns: " << m.sim->columns().size() << "\n";
   return 0;
 }
@@ -175,15 +175,15 @@ int modes(const std::vector<std::string>& args) {
   if (args.size() != 2) throw UsageError("modes takes MODEL.json BODY");
   Loaded m;
   if (!load(args[0], {}, m)) return 2;
-  const int b = m.sim->system().bodyIndex(args[1]);
+  const int b = m.sim->compiledModel().bodyIndex(args[1]);
   if (b < 0) {
     std::cerr << args[0] << ": no body '" << args[1] << "'\n";
     return 2;
   }
-  const auto* modal = dynamic_cast<const ModalBody*>(m.sim->system().bodies()[b].get());
+  const auto* modal = dynamic_cast<const ModalBody*>(m.sim->compiledModel().bodies[b].get());
   if (!modal) {
     std::cerr << args[0] << ": body '" << args[1] << "' is "
-              << m.sim->system().bodies()[b]->formulation() << ", not modal: it has no modes\n";
+              << m.sim->compiledModel().bodies[b]->formulation() << ", not modal: it has no modes\n";
     return 2;
   }
   // The kept frequencies (Hz), one per line, lowest first; how they were found on stderr.

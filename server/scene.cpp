@@ -104,15 +104,15 @@ json shapeJson(const spec::Shape& s) {
 
 std::string sceneMessage(Simulation& sim, const std::string& run_id,
                          const std::string& model_name) {
-  MultibodySystem& sys = sim.system();
+  const Model& sys = sim.compiledModel();
   const spec::Model& model = sim.model();
-  const int n = sys.numCoordinates();
+  const int n = sys.n;
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n), v0 = Eigen::VectorXd::Zero(n);
   std::map<std::string, const spec::Body*> specs;
   for (const auto& b : model.bodies) specs[b.name] = &b;
 
   json bodies = json::array();
-  for (const auto& body : sys.bodies()) {
+  for (const auto& body : sys.bodies) {
     if (body->size() == 0) continue;  // ground
     auto q = q0.segment(body->offset(), body->size());
     auto v = v0.segment(body->offset(), body->size());

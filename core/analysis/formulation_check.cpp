@@ -35,7 +35,7 @@ std::string metres(double x) {
 
 }  // namespace
 
-FormulationCheck::FormulationCheck(const spec::Model& model, const MultibodySystem& system)
+FormulationCheck::FormulationCheck(const spec::Model& model, const Model& system)
     : system_(system), g_(model.gravity[0], model.gravity[1], model.gravity[2]) {
   for (const spec::Body& b : model.bodies) {
     if (b.type == spec::BodyType::Rigid) continue;
@@ -45,7 +45,7 @@ FormulationCheck::FormulationCheck(const spec::Model& model, const MultibodySyst
     w.body = index;
     w.path = b.path;
     if (b.formulation.type == "modal") {
-      if (!dynamic_cast<const ModalBody*>(system.bodies()[index].get())) continue;
+      if (!dynamic_cast<const ModalBody*>(system.bodies[index].get())) continue;
       w.modal = true;
       if (b.type == spec::BodyType::Beam) {
         std::vector<double> at;  // fractions s of the joints on this beam
@@ -79,7 +79,7 @@ FormulationCheck::FormulationCheck(const spec::Model& model, const MultibodySyst
 void FormulationCheck::sample(const State& s) {
   for (size_t i = 0; i < watched_.size(); ++i) {
     const Watched& w = watched_[i];
-    const Body& body = *system_.bodies()[w.body];
+    const Body& body = *system_.bodies[w.body];
     const int o = body.offset();
     double d = 0.0;
     if (w.modal) {

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "assembly/system.h"
+#include "model/model.h"
 #include "model/spec.h"
 #include "state/state.h"
 
@@ -31,7 +31,7 @@ struct BodyDeflection {
 
 class FormulationCheck {
  public:
-  FormulationCheck(const spec::Model& model, const MultibodySystem& system);
+  FormulationCheck(const spec::Model& model, const Model& system);
   // Takes the state of one sample (q, v, a at t).
   void sample(const State& s);
   const std::vector<BodyDeflection>& results() const { return results_; }
@@ -48,7 +48,7 @@ class FormulationCheck {
     double height = 0.0;      // modal beams: the section's depth in its weaker bending (m)
     double rhoA = 0.0, EIy = 0.0, EIz = 0.0;  // rigid beams: per length, bending stiffnesses
   };
-  const MultibodySystem& system_;
+  const Model& system_;
   Eigen::Vector3d g_;
   std::vector<Watched> watched_;
   std::vector<BodyDeflection> results_;

@@ -12,7 +12,7 @@ namespace flexmbd {
 namespace {
 
 // Phi_q (m x n) from the KKT pattern assembled at the last evaluation.
-SparseMatrix constraintJacobian(MultibodySystem& sys) {
+SparseMatrix constraintJacobian(SystemDae& sys) {
   const int n = sys.numCoordinates(), m = sys.numConstraints();
   const VecX zn = VecX::Zero(n), zm = VecX::Zero(m);
   sys.assembleKkt(zn, zm, KktCoefficients{});
@@ -24,8 +24,8 @@ SparseMatrix constraintJacobian(MultibodySystem& sys) {
 // above 1e-9 of its norm); rows already turned off are left out. So the dependent rows are
 // the later joints' when the joints alone are redundant, and include an intrinsic row when a
 // body is degenerate.
-std::vector<int> dependentRows(MultibodySystem& sys, const SparseMatrix& J, int joint_rows) {
-  const std::vector<int>& off = sys.inactiveRows();
+std::vector<int> dependentRows(SystemDae& sys, const SparseMatrix& J, int joint_rows) {
+  const std::vector<int>& off = sys.data().inactive_rows;
   const MatX D(J);
   std::vector<int> order;
   for (int r = joint_rows; r < D.rows(); ++r) order.push_back(r);
@@ -46,9 +46,9 @@ std::vector<int> dependentRows(MultibodySystem& sys, const SparseMatrix& J, int 
   return dependent;
 }
 
-std::string rowNames(const MultibodySystem& sys, const std::vector<int>& rows) {
+std::string rowNames(const Model& model, const std::vector<int>& rows) {
   std::string out;
-  for (size_t k = 0; k < rows.size(); ++k) out += (k ? "; " : "") + sys.rowOwner(rows[k]);
+  for (size_t k = 0; k < rows.size(); ++k) out += (k ? "; " : "") + rowOwner(model, rows[k]);
   return out;
 }
 
@@ -64,12 +64,12 @@ void factorGram(const SparseMatrix& J, Eigen::CholmodSupernodalLLT<SparseMatrix>
 
 }  // namespace
 
-InitialConditionsReport consistentInitialConditions(MultibodySystem& sys, State& s,
+InitialConditionsReport consistentInitialConditions(SystemDae& sys, State& s,
                                                     const std::string& linear_solver,
                                                     double tolerance) {
   InitialConditionsReport report;
   const int m = sys.numConstraints();
-  sys.initialState(s.q, s.v);
+  initialState(sys.model(), s.q, s.v);
   s.a = VecX::Zero(sys.numCoordinates());
   s.lambda = VecX::Zero(m);
   const VecX q0 = s.q, v0 = s.v;
@@ -82,14 +82,14 @@ InitialConditionsReport consistentInitialConditions(MultibodySystem& sys, State&
     const SparseMatrix J = constraintJacobian(sys);
     if (m <= 3000) {
       int joint_rows = 0;
-      for (const auto& c : sys.constraints()) joint_rows += c->rows();
+      for (const auto& c : sys.model().constraints) joint_rows += c->rows();
       const std::vector<int> drop = dependentRows(sys, J, joint_rows);
       if (std::any_of(drop.begin(), drop.end(), [&](int r) { return r >= joint_rows; }))
-        throw std::runtime_error("redundant constraints at t = 0: " + rowNames(sys, drop) +
+        throw std::runtime_error("redundant constraints at t = 0: " + rowNames(sys.model(), drop) +
                                  " (remove them or use joints with fewer equations)");
       if (!drop.empty()) {
-        sys.deactivateRows(drop);
-        report.removed_rows = rowNames(sys, drop);
+        deactivateRows(sys.model(), sys.data(), drop);
+        report.removed_rows = rowNames(sys.model(), drop);
         sys.evaluate(s.t, s.q, s.v);
       }
     } else {

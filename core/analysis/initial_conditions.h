@@ -24,7 +24,7 @@ struct InitialConditionsReport {
 
 // Fills s (q, v from the model, corrected; a, lambda) at s.t. Throws std::runtime_error with
 // the reason when the model cannot be assembled.
-InitialConditionsReport consistentInitialConditions(MultibodySystem& system, State& s,
+InitialConditionsReport consistentInitialConditions(SystemDae& system, State& s,
                                                     const std::string& linear_solver,
                                                     double tolerance = 1e-10);
 

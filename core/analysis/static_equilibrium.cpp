@@ -20,7 +20,7 @@ double maxDiagonal(const SparseMatrix& A, int n) {
 }
 
 struct Newton {
-  MultibodySystem& sys;
+  SystemDae& sys;
   State& s;
   const StaticOptions& o;
   KktSolver& solver;
@@ -88,7 +88,7 @@ struct Newton {
 
 }  // namespace
 
-StaticReport solveStatic(MultibodySystem& sys, State& s, const StaticOptions& o,
+StaticReport solveStatic(SystemDae& sys, State& s, const StaticOptions& o,
                          const std::function<void(double)>& onStep) {
   const int n = sys.numCoordinates(), m = sys.numConstraints();
   StaticReport report;
@@ -99,10 +99,10 @@ StaticReport solveStatic(MultibodySystem& sys, State& s, const StaticOptions& o,
   s.a.setZero();
   for (int k = 1; k <= o.load_steps; ++k) {
     const double f = static_cast<double>(k) / o.load_steps;
-    sys.setLoadFactor(f);
+    sys.data().load_factor = f;
     const std::string why = newton.solveLoadStep();
     if (!why.empty()) {
-      sys.setLoadFactor(1.0);
+      sys.data().load_factor = 1.0;
       std::ostringstream msg;
       msg << "static equilibrium not found at load step " << k << " of " << o.load_steps
           << " (load factor " << f << "): " << why;
@@ -110,7 +110,7 @@ StaticReport solveStatic(MultibodySystem& sys, State& s, const StaticOptions& o,
     }
     onStep(f);
   }
-  sys.setLoadFactor(1.0);
+  sys.data().load_factor = 1.0;
   return report;
 }
 

@@ -31,7 +31,7 @@ struct StaticReport {
 // From the model's configuration in s (assembled, at t = s.t), finds the equilibrium of each
 // load step and calls onStep(load_factor) with s holding it (v = a = 0, lambda = reactions).
 // Throws std::runtime_error saying at which load step and why when it cannot.
-StaticReport solveStatic(MultibodySystem& sys, State& s, const StaticOptions& o,
+StaticReport solveStatic(SystemDae& sys, State& s, const StaticOptions& o,
                          const std::function<void(double)>& onStep);
 
 }  // namespace flexmbd

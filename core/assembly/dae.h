@@ -6,6 +6,8 @@
 //   [ Phi_q                 0         ]   C = -dQ/dv
 // which is Eq. (9)'s coefficient matrix for (1, 0, 0, 1) and an implicit integrator's Newton
 // matrix otherwise.
+// The multibody implementation is SystemDae (assembly/system.h), a view of a frozen Model and
+// the Data of one run; an evaluation changes only that Data.
 #pragma once
 
 #include <Eigen/Dense>

@@ -1,13 +1,18 @@
-// The one interface every body formulation implements (rigid, ground; modal and ANCF later).
-// A body owns a contiguous block of the generalized coordinates q (and of v = q_dot).
-// It answers for its mass and internal forces (the body's part of Eq. (9)) and for the
-// kinematics of its markers: material points with a frame, resolved once at compile time.
+// The one interface every body formulation implements (ground, rigid, modal, ANCF cable, beam
+// and plate). A body owns a contiguous block of the generalized coordinates q (and of
+// v = q_dot). It answers for its mass and internal forces (the body's part of Eq. (9)) and for
+// the kinematics of its markers: material points with a frame, resolved once at compile time.
+// After compile a body is frozen: every const method may run on several threads at once. The
+// evaluations that need scratch write it to a Workspace the body made for each Data.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
+
+#include "model/workspace.h"
 
 namespace flexmbd {
 
@@ -82,10 +87,16 @@ class Body {
     return false;
   }
 
+  // Scratch for the evaluations below that take a Workspace (one per body per Data); the
+  // default is empty.
+  virtual std::unique_ptr<Workspace> makeWorkspace() const { return std::make_unique<Workspace>(); }
+
   // Adds the body's own generalized forces (gravity g, quadratic velocity, elastic, damping).
-  virtual void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const = 0;
+  virtual void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
+                         Workspace& ws) const = 0;
   // Adds M(q) a.
-  virtual void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const = 0;
+  virtual void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out,
+                            Workspace& ws) const = 0;
   // The dense blocks (lists of local coordinates) that hold the body's own matrices: one
   // block of all coordinates by default, one per element for a finite-element body.
   virtual std::vector<std::vector<int>> matrixBlocks() const;
@@ -93,12 +104,32 @@ class Body {
   // matrix per matrixBlocks() entry, sized and zeroed by the caller).
   virtual void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a,
                                   const Vec3& g, double cM, double cK, double cC,
-                                  std::vector<MatX>& blocks) const = 0;
+                                  std::vector<MatX>& blocks, Workspace& ws) const = 0;
 
   // Energies (J): kinetic, gravitational potential, strain.
-  virtual double kineticEnergy(const CRefVec& q, const CRefVec& v) const = 0;
+  virtual double kineticEnergy(const CRefVec& q, const CRefVec& v, Workspace& ws) const = 0;
   virtual double potentialEnergy(const CRefVec& q, const Vec3& g) const = 0;
-  virtual double strainEnergy(const CRefVec& q) const { (void)q; return 0.0; }
+  virtual double strainEnergy(const CRefVec& q, Workspace& ws) const {
+    (void)q, (void)ws;
+    return 0.0;
+  }
+
+  // The same with a temporary workspace (allocates: for tests and one-off queries, not for a
+  // step). Derived classes bring them in with `using Body::name;`.
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
+    addForces(q, v, g, Q, *makeWorkspace());
+  }
+  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const {
+    addMassTimes(q, a, out, *makeWorkspace());
+  }
+  void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
+                          double cM, double cK, double cC, std::vector<MatX>& blocks) const {
+    addIterationMatrix(q, v, a, g, cM, cK, cC, blocks, *makeWorkspace());
+  }
+  double kineticEnergy(const CRefVec& q, const CRefVec& v) const {
+    return kineticEnergy(q, v, *makeWorkspace());
+  }
+  double strainEnergy(const CRefVec& q) const { return strainEnergy(q, *makeWorkspace()); }
 
   // Frame pose for orientation sensors and streaming; false if the body has no frame.
   virtual bool framePose(const CRefVec& q, Vec3& r, Eigen::Vector4d& quat) const {

@@ -27,12 +27,17 @@ class Ground final : public Body {
   void addKinematicsHessian(Quantity, int, const CRefVec&, const Vec3&, RefMat) const override {}
   void angularJacobian(int, const CRefVec&, RefMat) const override {}
   void addAngularHessian(int, const CRefVec&, const Vec3&, RefMat) const override {}
-  void addForces(const CRefVec&, const CRefVec&, const Vec3&, RefVec) const override {}
-  void addMassTimes(const CRefVec&, const CRefVec&, RefVec) const override {}
+  using Body::addForces;
+  using Body::addIterationMatrix;
+  using Body::addMassTimes;
+  using Body::kineticEnergy;
+  using Body::strainEnergy;
+  void addForces(const CRefVec&, const CRefVec&, const Vec3&, RefVec, Workspace&) const override {}
+  void addMassTimes(const CRefVec&, const CRefVec&, RefVec, Workspace&) const override {}
   std::vector<std::vector<int>> matrixBlocks() const override { return {}; }
   void addIterationMatrix(const CRefVec&, const CRefVec&, const CRefVec&, const Vec3&, double,
-                          double, double, std::vector<MatX>&) const override {}
-  double kineticEnergy(const CRefVec&, const CRefVec&) const override { return 0.0; }
+                          double, double, std::vector<MatX>&, Workspace&) const override {}
+  double kineticEnergy(const CRefVec&, const CRefVec&, Workspace&) const override { return 0.0; }
   double potentialEnergy(const CRefVec&, const Vec3&) const override { return 0.0; }
 
  private:

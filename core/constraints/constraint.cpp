@@ -13,13 +13,6 @@ Constraint::Constraint(std::string name, std::string type, Body* a, int marker_a
     : name_(std::move(name)), type_(std::move(type)), a_(a), b_(b), ma_(marker_a),
       mb_(marker_b), rows_(std::move(rows)) {
   for (const auto& r : rows_) rows_count_ += rowCount(r.kind);
-  const int n = pairSize();
-  for (auto& k : kin_) {
-    k.J = MatX::Zero(3, n);
-    k.Jv = MatX::Zero(3, n);
-  }
-  v_ab_ = VecX::Zero(n);
-  Jd_ = Jw_ = MatX::Zero(3, n);
   // Quantities each row kind reads: index (0 | 4) + Quantity.
   auto need = [&](bool on_a, Quantity q) { needed_[(on_a ? 0 : 4) + static_cast<int>(q)] = true; };
   for (const auto& r : rows_) {
@@ -32,36 +25,52 @@ Constraint::Constraint(std::string name, std::string type, Body* a, int marker_a
   }
 }
 
+ConstraintWorkspace Constraint::makeWorkspace() const {
+  ConstraintWorkspace ws;
+  const int n = pairSize();
+  for (auto& k : ws.kin) {
+    k.J = MatX::Zero(3, n);
+    k.Jv = MatX::Zero(3, n);
+  }
+  ws.v_ab = VecX::Zero(n);
+  ws.Jd = ws.Jw = MatX::Zero(3, n);
+  for (const auto& r : rows_) ws.drive.push_back(r.drive);
+  return ws;
+}
+
 // Values and Jacobians of both markers' positions and axes, over [q_a, q_b].
-void Constraint::evalKinematics(const PairState& s) {
+void Constraint::evalKinematics(const PairState& s, ConstraintWorkspace& ws) const {
   const int na = static_cast<int>(depsA().size()), nb = static_cast<int>(depsB().size());
-  gather(s.va, depsA(), v_ab_.head(na));
-  gather(s.vb, depsB(), v_ab_.tail(nb));
+  gather(s.va, depsA(), ws.v_ab.head(na));
+  gather(s.vb, depsB(), ws.v_ab.tail(nb));
   for (int side = 0; side < 2; ++side) {
     const bool on_a = side == 0;
-    Body& body = on_a ? *a_ : *b_;
+    const Body& body = on_a ? *a_ : *b_;
     const int col = on_a ? 0 : na, n = on_a ? na : nb;
     for (int k = 0; k < 4; ++k) {
       if (!needed_[side * 4 + k]) continue;
-      Kin& q = kin(on_a, static_cast<Quantity>(k));
+      Kin& q = kin(ws, on_a, static_cast<Quantity>(k));
       body.kinematics(static_cast<Quantity>(k), on_a ? ma_ : mb_, on_a ? s.qa : s.qb,
                       on_a ? s.va : s.vb, q.x, q.J.middleCols(col, n), q.Jv.middleCols(col, n));
     }
   }
 }
 
-void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
-  evalKinematics(s);
-  const VecX& v = v_ab_;
-  const Kin& pa = kin(true, Quantity::Position);
-  const Kin& pb = kin(false, Quantity::Position);
+void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out,
+                          ConstraintWorkspace& ws) const {
+  evalKinematics(s, ws);
+  const VecX& v = ws.v_ab;
+  const Kin& pa = kin(ws, true, Quantity::Position);
+  const Kin& pb = kin(ws, false, Quantity::Position);
   const Vec3 d = pa.x - pb.x;
-  Jd_ = pa.J - pb.J;
-  const MatX& Jd = Jd_;
+  ws.Jd = pa.J - pb.J;
+  const MatX& Jd = ws.Jd;
   const Vec3 dd = Jd * v;
   const Vec3 ddq = pa.Jv * v - pb.Jv * v;  // d_ddot minus Jd a
   int i = 0;
-  for (const auto& r : rows_) {
+  for (size_t ri = 0; ri < rows_.size(); ++ri) {
+    const ConstraintRow& r = rows_[ri];
+    std::optional<Expression>& drive = ws.drive[ri];
     switch (r.kind) {
       case RowKind::Point:
         out.phi.segment<3>(i) = d;
@@ -70,8 +79,8 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
         out.gamma.segment<3>(i) = -ddq;
         break;
       case RowKind::Dot1: {
-        const Kin& u = kin(true, r.axis_a);
-        const Kin& w = kin(false, r.axis_b);
+        const Kin& u = kin(ws, true, r.axis_a);
+        const Kin& w = kin(ws, false, r.axis_b);
         out.phi[i] = u.x.dot(w.x);
         out.J.row(i).noalias() = w.x.transpose() * u.J;
         out.J.row(i).noalias() += u.x.transpose() * w.J;
@@ -80,25 +89,25 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
         break;
       }
       case RowKind::Dot2: {
-        const Kin& w = kin(false, r.axis_b);
-        const double st = r.drive ? (*r.drive)(t) : 0.0;
+        const Kin& w = kin(ws, false, r.axis_b);
+        const double st = drive ? (*drive)(t) : 0.0;
         out.phi[i] = w.x.dot(d) - r.offset - st;
         out.J.row(i).noalias() = d.transpose() * w.J;
         out.J.row(i).noalias() += w.x.transpose() * Jd;
-        out.phi_t[i] = r.drive ? -r.drive->dt(t) : 0.0;
+        out.phi_t[i] = drive ? -drive->dt(t) : 0.0;
         out.gamma[i] = -(d.dot(w.Jv * v) + w.x.dot(ddq) + 2 * (w.J * v).dot(dd)) +
-                       (r.drive ? r.drive->dt2(t) : 0.0);
+                       (drive ? drive->dt2(t) : 0.0);
         break;
       }
       case RowKind::Angle: {
         // Phi = x_a . (c y_b - s x_b) = sin(theta_actual - theta(t)).
-        const double th = (*r.drive)(t), thd = r.drive->dt(t), thdd = r.drive->dt2(t);
+        const double th = (*drive)(t), thd = drive->dt(t), thdd = drive->dt2(t);
         const double c = std::cos(th), sn = std::sin(th);
-        const Kin& xa = kin(true, Quantity::AxisX);
-        const Kin& xb = kin(false, Quantity::AxisX);
-        const Kin& yb = kin(false, Quantity::AxisY);
-        const Vec3 w = drivenAxis(c, sn);
-        const MatX& Jw = Jw_;
+        const Kin& xa = kin(ws, true, Quantity::AxisX);
+        const Kin& xb = kin(ws, false, Quantity::AxisX);
+        const Kin& yb = kin(ws, false, Quantity::AxisY);
+        const Vec3 w = drivenAxis(c, sn, ws);
+        const MatX& Jw = ws.Jw;
         const Vec3 w_t = -(sn * yb.x + c * xb.x) * thd;
         const Vec3 w_tt = -(c * yb.x - sn * xb.x) * thd * thd - (sn * yb.x + c * xb.x) * thdd;
         const Vec3 xad = xa.J * v;
@@ -118,16 +127,16 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out) {
 }
 
 // w = cos(theta) y_b - sin(theta) x_b, the axis of b that x_a must stay perpendicular to;
-// its Jacobian goes to Jw_.
-Vec3 Constraint::drivenAxis(double c, double sn) {
-  const Kin& xb = kin(false, Quantity::AxisX);
-  const Kin& yb = kin(false, Quantity::AxisY);
-  Jw_ = c * yb.J - sn * xb.J;
+// its Jacobian goes to ws.Jw.
+Vec3 Constraint::drivenAxis(double c, double sn, ConstraintWorkspace& ws) const {
+  const Kin& xb = kin(ws, false, Quantity::AxisX);
+  const Kin& yb = kin(ws, false, Quantity::AxisY);
+  ws.Jw = c * yb.J - sn * xb.J;
   return c * yb.x - sn * xb.x;
 }
 
 void Constraint::addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f,
-                                RefMat H) {
+                                RefMat H) const {
   const int na = static_cast<int>(depsA().size()), nb = static_cast<int>(depsB().size());
   if (on_a)
     a_->addKinematicsHessian(q, ma_, s.qa, f, H.topLeftCorner(na, na));
@@ -135,13 +144,15 @@ void Constraint::addBodyHessian(bool on_a, Quantity q, const PairState& s, const
     b_->addKinematicsHessian(q, mb_, s.qb, f, H.bottomRightCorner(nb, nb));
 }
 
-void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda, RefMat H) {
-  evalKinematics(s);
-  const Kin& pa = kin(true, Quantity::Position);
-  const Kin& pb = kin(false, Quantity::Position);
+void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda, RefMat H,
+                            ConstraintWorkspace& ws) const {
+  evalKinematics(s, ws);
+  const Kin& pa = kin(ws, true, Quantity::Position);
+  const Kin& pb = kin(ws, false, Quantity::Position);
   const Vec3 d = pa.x - pb.x;
   int i = 0;
-  for (const auto& r : rows_) {
+  for (size_t ri = 0; ri < rows_.size(); ++ri) {
+    const ConstraintRow& r = rows_[ri];
     switch (r.kind) {
       case RowKind::Point: {
         const Vec3 l = lambda.segment<3>(i);
@@ -151,8 +162,8 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
       }
       case RowKind::Dot1: {
         const double l = lambda[i];
-        const Kin& u = kin(true, r.axis_a);
-        const Kin& w = kin(false, r.axis_b);
+        const Kin& u = kin(ws, true, r.axis_a);
+        const Kin& w = kin(ws, false, r.axis_b);
         H.noalias() += l * u.J.transpose() * w.J;
         H.noalias() += l * w.J.transpose() * u.J;
         addBodyHessian(true, r.axis_a, s, l * w.x, H);
@@ -161,10 +172,10 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
       }
       case RowKind::Dot2: {
         const double l = lambda[i];
-        const Kin& w = kin(false, r.axis_b);
-        Jd_ = pa.J - pb.J;
-        H.noalias() += l * w.J.transpose() * Jd_;
-        H.noalias() += l * Jd_.transpose() * w.J;
+        const Kin& w = kin(ws, false, r.axis_b);
+        ws.Jd = pa.J - pb.J;
+        H.noalias() += l * w.J.transpose() * ws.Jd;
+        H.noalias() += l * ws.Jd.transpose() * w.J;
         addBodyHessian(false, r.axis_b, s, l * d, H);
         addBodyHessian(true, Quantity::Position, s, l * w.x, H);
         addBodyHessian(false, Quantity::Position, s, -l * w.x, H);
@@ -172,12 +183,12 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
       }
       case RowKind::Angle: {
         const double l = lambda[i];
-        const double th = (*r.drive)(t);
+        const double th = (*ws.drive[ri])(t);
         const double c = std::cos(th), sn = std::sin(th);
-        const Kin& xa = kin(true, Quantity::AxisX);
-        const Vec3 w = drivenAxis(c, sn);
-        H.noalias() += l * xa.J.transpose() * Jw_;
-        H.noalias() += l * Jw_.transpose() * xa.J;
+        const Kin& xa = kin(ws, true, Quantity::AxisX);
+        const Vec3 w = drivenAxis(c, sn, ws);
+        H.noalias() += l * xa.J.transpose() * ws.Jw;
+        H.noalias() += l * ws.Jw.transpose() * xa.J;
         addBodyHessian(true, Quantity::AxisX, s, l * w, H);
         addBodyHessian(false, Quantity::AxisY, s, l * c * xa.x, H);
         addBodyHessian(false, Quantity::AxisX, s, -l * sn * xa.x, H);

@@ -5,6 +5,8 @@
 //   dot2    w_b . (p_a - p_b) = c0 + s(t) (a point stays in a plane / moves as prescribed)
 //   angle   sin(theta - theta(t)) = 0 about a joint axis (prescribed rotation)
 // Each row gives Phi, Phi_q, Phi_t, gamma (Eq. (9) right-hand side) and d(Phi_q^T lambda)/dq.
+// A Constraint is frozen after compile; its evaluations write a ConstraintWorkspace (one per
+// joint per Data, from makeWorkspace()), so several Data can evaluate it at once.
 #pragma once
 
 #include <memory>
@@ -32,6 +34,19 @@ struct ConstraintTerms {
 
 enum class RowKind { Point, Dot1, Dot2, Angle };
 
+// What one evaluation of a constraint writes: the markers' kinematics over the pair's
+// coordinates and the drives' own evaluators (an Expression is not shared between threads).
+struct ConstraintWorkspace {
+  struct Kin {  // a marker quantity over the pair's coordinates
+    Vec3 x;
+    MatX J, Jv;  // 3 x pairSize
+  };
+  Kin kin[8];                               // (a | b) x Quantity
+  VecX v_ab;                                // pairSize: the markers' velocities, a's first
+  MatX Jd, Jw;                              // 3 x pairSize: d(p_a - p_b)/dq, d(w)/dq
+  std::vector<std::optional<Expression>> drive;  // per row of the joint's list: its drive
+};
+
 struct ConstraintRow {
   RowKind kind = RowKind::Point;
   Quantity axis_a = Quantity::AxisX;  // dot1: axis on a
@@ -47,8 +62,8 @@ class Constraint final {
 
   const std::string& name() const { return name_; }
   const std::string& type() const { return type_; }
-  Body& bodyA() const { return *a_; }
-  Body& bodyB() const { return *b_; }
+  const Body& bodyA() const { return *a_; }
+  const Body& bodyB() const { return *b_; }
   int markerA() const { return ma_; }
   int markerB() const { return mb_; }
   int rows() const { return rows_count_; }
@@ -57,20 +72,22 @@ class Constraint final {
   const std::vector<int>& depsB() const { return b_->markerCoordinates(mb_); }
   int pairSize() const { return static_cast<int>(depsA().size() + depsB().size()); }
 
+  // Scratch for evaluate / addHessian, sized for this joint (allocates: at Data creation).
+  ConstraintWorkspace makeWorkspace() const;
   // Fills out (sized by the caller: rows, rows x pairSize).
-  void evaluate(double t, const PairState& s, ConstraintTerms& out);
+  void evaluate(double t, const PairState& s, ConstraintTerms& out, ConstraintWorkspace& ws) const;
   // Adds d(Phi_q^T lambda)/dq (pairSize x pairSize) to H.
-  void addHessian(double t, const PairState& s, const CRefVec& lambda, RefMat H);
+  void addHessian(double t, const PairState& s, const CRefVec& lambda, RefMat H,
+                  ConstraintWorkspace& ws) const;
 
  private:
-  struct Kin {  // a marker quantity over the pair's coordinates
-    Vec3 x;
-    MatX J, Jv;
-  };
-  void evalKinematics(const PairState& s);
-  Kin& kin(bool on_a, Quantity q) { return kin_[(on_a ? 0 : 4) + static_cast<int>(q)]; }
-  Vec3 drivenAxis(double c, double sn);
-  void addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f, RefMat H);
+  using Kin = ConstraintWorkspace::Kin;
+  void evalKinematics(const PairState& s, ConstraintWorkspace& ws) const;
+  static Kin& kin(ConstraintWorkspace& ws, bool on_a, Quantity q) {
+    return ws.kin[(on_a ? 0 : 4) + static_cast<int>(q)];
+  }
+  Vec3 drivenAxis(double c, double sn, ConstraintWorkspace& ws) const;
+  void addBodyHessian(bool on_a, Quantity q, const PairState& s, const Vec3& f, RefMat H) const;
 
   std::string name_, type_;
   Body* a_;
@@ -78,10 +95,7 @@ class Constraint final {
   int ma_, mb_;
   std::vector<ConstraintRow> rows_;
   int rows_count_ = 0;
-  Kin kin_[8];
   bool needed_[8] = {};  // which quantities the rows use (positions, axes of a and b)
-  VecX v_ab_;
-  MatX Jd_, Jw_;         // scratch: d(p_a - p_b)/dq, d(w)/dq
 };
 
 }  // namespace flexmbd

@@ -1,6 +1,7 @@
 // Force elements between two bodies a and b (b is the ground for point forces and torques).
 // Each adds its generalized force Q over [q_a, q_b] and its Jacobians
-// -dQ/dq and -dQ/dv for the implicit integrators.
+// -dQ/dq and -dQ/dv for the implicit integrators. Frozen after compile: evaluations write
+// the element's Workspace (one per element per Data, from makeWorkspace()).
 #pragma once
 
 #include <memory>
@@ -16,20 +17,26 @@ class ForceElement {
  public:
   virtual ~ForceElement() = default;
   const std::string& name() const { return name_; }
-  Body& bodyA() const { return *a_; }
-  Body& bodyB() const { return *b_; }
+  const Body& bodyA() const { return *a_; }
+  const Body& bodyB() const { return *b_; }
   // Local coordinates of a and b the element depends on (its markers'); Q and the Jacobians
   // below are over them, a's first.
   const std::vector<int>& depsA() const { return a_->markerCoordinates(ma_); }
   const std::vector<int>& depsB() const { return mb_ < 0 ? none_ : b_->markerCoordinates(mb_); }
   int pairSize() const { return static_cast<int>(depsA().size() + depsB().size()); }
 
+  // Scratch for the evaluations below, sized for this element (allocates: at Data creation).
+  virtual std::unique_ptr<Workspace> makeWorkspace() const = 0;
   // Adds the generalized force (pairSize) at time t (s).
-  virtual void addForces(double t, const PairState& s, RefVec Q) = 0;
+  virtual void addForces(double t, const PairState& s, RefVec Q, Workspace& ws) const = 0;
   // Adds cK (-dQ/dq) + cC (-dQ/dv) (pairSize x pairSize).
-  virtual void addJacobian(double t, const PairState& s, double cK, double cC, RefMat out) = 0;
+  virtual void addJacobian(double t, const PairState& s, double cK, double cC, RefMat out,
+                           Workspace& ws) const = 0;
   // Potential energy stored in the element (J); 0 for applied loads.
-  virtual double potentialEnergy(const PairState& s) { (void)s; return 0.0; }
+  virtual double potentialEnergy(const PairState& s, Workspace& ws) const {
+    (void)s, (void)ws;
+    return 0.0;
+  }
   // True for applied loads (scaled by the load factor of a static analysis), false for
   // elements between bodies (springs).
   virtual bool isLoad() const { return false; }

@@ -9,28 +9,39 @@ class PointForce final : public ForceElement {
   PointForce(const std::string& name, Body* a, int marker, const Vec3& direction,
              const std::string& value, Body* ground)
       : ForceElement(name, a, marker, ground, -1), marker_(marker),
-        direction_(direction.normalized()), value_(value), J_(3, sizeA()), Jv_(3, sizeA()) {}
+        direction_(direction.normalized()), value_(value) {}
+
+  struct Scratch final : Workspace {
+    Scratch(const Expression& value, int n) : value(value), J(3, n), Jv(3, n) {}
+    Expression value;  // this Data's evaluator of value(t)
+    MatX J, Jv;        // 3 x n_a
+  };
+  std::unique_ptr<Workspace> makeWorkspace() const override {
+    return std::make_unique<Scratch>(value_, sizeA());
+  }
 
   // Q_a = J_P^T F with F = value(t) direction.
-  void addForces(double t, const PairState& s, RefVec Q) override {
+  void addForces(double t, const PairState& s, RefVec Q, Workspace& w) const override {
+    auto& ws = static_cast<Scratch&>(w);
     Vec3 x;
-    a_->kinematics(Quantity::Position, marker_, s.qa, s.va, x, J_, Jv_);
-    Q.head(sizeA()).noalias() += J_.transpose() * (value_(t) * direction_);
+    a_->kinematics(Quantity::Position, marker_, s.qa, s.va, x, ws.J, ws.Jv);
+    Q.head(sizeA()).noalias() += ws.J.transpose() * (ws.value(t) * direction_);
   }
   // The point moves with the body while F stays fixed in world: -dQ/dq = -d(J^T F)/dq.
   bool isLoad() const override { return true; }
-  void addJacobian(double t, const PairState& s, double cK, double, RefMat out) override {
+  void addJacobian(double t, const PairState& s, double cK, double, RefMat out,
+                   Workspace& w) const override {
     if (cK == 0.0) return;
     const int n = sizeA();
-    a_->addKinematicsHessian(Quantity::Position, marker_, s.qa, -cK * value_(t) * direction_,
+    auto& ws = static_cast<Scratch&>(w);
+    a_->addKinematicsHessian(Quantity::Position, marker_, s.qa, -cK * ws.value(t) * direction_,
                              out.topLeftCorner(n, n));
   }
 
  private:
   int marker_;
   Vec3 direction_;
-  Expression value_;
-  MatX J_, Jv_;
+  Expression value_;  // the prototype each Scratch copies
 };
 
 }  // namespace

@@ -16,11 +16,11 @@ void SparsePattern::finalize() {
   for (const Block& b : blocks_)
     for (int c : b.cols)
       for (int r : b.rows) entries.emplace_back(r, c, 0.0);
-  matrix_.resize(size_, size_);
-  matrix_.setFromTriplets(entries.begin(), entries.end());
-  matrix_.makeCompressed();
-  const int* outer = matrix_.outerIndexPtr();
-  const int* inner = matrix_.innerIndexPtr();
+  structure_.resize(size_, size_);
+  structure_.setFromTriplets(entries.begin(), entries.end());
+  structure_.makeCompressed();
+  const int* outer = structure_.outerIndexPtr();
+  const int* inner = structure_.innerIndexPtr();
   for (Block& b : blocks_) {
     b.slots.resize(b.rows.size() * b.cols.size());
     for (size_t j = 0; j < b.cols.size(); ++j) {
@@ -31,7 +31,6 @@ void SparsePattern::finalize() {
       }
     }
   }
-  setZero();
 }
 
 }  // namespace flexmbd

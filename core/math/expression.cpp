@@ -9,7 +9,7 @@
 namespace flexmbd {
 
 struct Expression::Impl {
-  mutable double t = 0.0;
+  double t = 0.0;
   mu::Parser parser;
 
   explicit Impl(const std::string& text) {
@@ -18,7 +18,7 @@ struct Expression::Impl {
     parser.SetExpr(text);
     parser.Eval();  // throws on syntax errors and unknown names
   }
-  double eval(double at) const {
+  double eval(double at) {
     t = at;
     return parser.Eval();
   }
@@ -56,7 +56,7 @@ Expression& Expression::operator=(const Expression& other) {
 
 Expression::~Expression() = default;
 
-double Expression::operator()(double t) const {
+double Expression::operator()(double t) {
   if (constant_) return constant_value_;
   return impl_->eval(t);
 }
@@ -64,17 +64,17 @@ double Expression::operator()(double t) const {
 // Step for the difference stencils: balances truncation (h^4) against round-off.
 static double stencilStep(double t) { return 1e-3 * std::max(1.0, std::abs(t)); }
 
-double Expression::dt(double t) const {
+double Expression::dt(double t) {
   if (constant_) return 0.0;
   const double h = stencilStep(t);
-  const auto& f = *this;
+  auto& f = *this;
   return (f(t - 2 * h) - 8 * f(t - h) + 8 * f(t + h) - f(t + 2 * h)) / (12 * h);
 }
 
-double Expression::dt2(double t) const {
+double Expression::dt2(double t) {
   if (constant_) return 0.0;
   const double h = stencilStep(t);
-  const auto& f = *this;
+  auto& f = *this;
   return (-f(t - 2 * h) + 16 * f(t - h) - 30 * f(t) + 16 * f(t + h) - f(t + 2 * h)) / (12 * h * h);
 }
 

@@ -1,6 +1,8 @@
 // A scalar function of time t read from a model ("100*sin(20*t)", "t < 0.5 ? 1 : 0"),
 // evaluated with muParser. Constants: pi. Functions: muParser's built-ins (sin, cos, exp,
-// sqrt, abs, min, max, ...).
+// sqrt, abs, min, max, ...). Each copy owns its own parser and evaluating writes the parser's
+// t, so evaluation is not const: a frozen model keeps an Expression as the prototype and each
+// Data evaluates its own copy (one per thread).
 #pragma once
 
 #include <memory>
@@ -18,10 +20,10 @@ class Expression {
   ~Expression();
 
   // Value at time t (s).
-  double operator()(double t) const;
+  double operator()(double t);
   // First and second time derivatives by central differences (5-point stencils).
-  double dt(double t) const;
-  double dt2(double t) const;
+  double dt(double t);
+  double dt2(double t);
   // True when the text is a plain number (derivatives are zero).
   bool isConstant() const { return constant_; }
   const std::string& text() const { return text_; }

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "bodies/ground.h"
 #include "bodies/registry.h"
 #include "constraints/joints.h"
 #include "math/euler.h"
@@ -18,10 +19,23 @@ const spec::Body* findBody(const spec::Model& model, const std::string& name) {
   return nullptr;
 }
 
-Body* systemBody(MultibodySystem& s, const std::string& name) {
-  const int i = s.bodyIndex(name);
-  if (i < 0) throw std::invalid_argument("unknown body '" + name + "'");
-  return s.bodies()[i].get();
+// The elements while they are built (markers are added to the bodies); then frozen.
+struct Builder {
+  std::vector<std::unique_ptr<Body>> bodies;
+  std::vector<std::unique_ptr<Constraint>> constraints;
+  std::vector<std::unique_ptr<ForceElement>> forces;
+
+  Body* body(const std::string& name) {
+    for (auto& b : bodies)
+      if (b->name() == name) return b.get();
+    throw std::invalid_argument("unknown body '" + name + "'");
+  }
+};
+
+// Adds a marker for `p` on its body (frame: world axes at t = 0); returns its id, sets `body`.
+int addPointMarker(Builder& s, const spec::Model& model, const spec::PointRef& p, Body*& body) {
+  body = s.body(p.body);
+  return body->addMarker(resolvePoint(model, p, Mat3::Identity(), nullptr));
 }
 
 // Unit tangent of a cable at t = 0 when `p` is on one, else nullptr.
@@ -32,43 +46,43 @@ const Vec3* cableTangent(const spec::Model& model, const spec::PointRef& p, Vec3
   return &out;
 }
 
-void addJoint(MultibodySystem& s, const spec::Model& model, const spec::Joint& j) {
+void addJoint(Builder& s, const spec::Model& model, const spec::Joint& j) {
   Vec3 tangent;
   const Vec3* t = cableTangent(model, j.a, tangent);
   if (!t) t = cableTangent(model, j.b, tangent);
   const Mat3 R = jointFrame(j, t);
   const MarkerSpec ma = resolvePoint(model, j.a, R, nullptr);
   const MarkerSpec mb = resolvePoint(model, j.b, R, &ma.p_W);
-  Body* a = systemBody(s, j.a.body);
-  Body* b = systemBody(s, j.b.body);
+  Body* a = s.body(j.a.body);
+  Body* b = s.body(j.b.body);
   const int ia = a->addMarker(ma);
   const int ib = b->addMarker(mb);
   const double c0 = R.col(2).dot(ma.p_W - mb.p_W);
-  s.addConstraint(makeJoint(j, a, ia, b, ib, c0));
+  s.constraints.push_back(makeJoint(j, a, ia, b, ib, c0));
 }
 
-void addForce(MultibodySystem& s, const spec::Model& model, const spec::Force& f) {
-  Body* ground = &s.ground();
+void addForce(Builder& s, const spec::Model& model, const spec::Force& f) {
+  Body* ground = s.bodies[0].get();
   switch (f.type) {
     case spec::ForceType::PointForce: {
       Body* a = nullptr;
       const int m = addPointMarker(s, model, f.at, a);
-      s.addForce(makePointForce(f.name, a, m, vec(f.direction), f.value.text, ground));
+      s.forces.push_back(makePointForce(f.name, a, m, vec(f.direction), f.value.text, ground));
       break;
     }
     case spec::ForceType::Torque: {
       Body* a = nullptr;
       const int m = addPointMarker(s, model, f.at, a);
-      s.addForce(makeTorque(f.name, a, m, vec(f.axis), f.value.text, ground));
+      s.forces.push_back(makeTorque(f.name, a, m, vec(f.axis), f.value.text, ground));
       break;
     }
     case spec::ForceType::SpringDamper: {
       const MarkerSpec ma = resolvePoint(model, f.a, Mat3::Identity(), nullptr);
       const MarkerSpec mb = resolvePoint(model, f.b, Mat3::Identity(), nullptr);
-      Body* a = systemBody(s, f.a.body);
-      Body* b = systemBody(s, f.b.body);
+      Body* a = s.body(f.a.body);
+      Body* b = s.body(f.b.body);
       const double l0 = f.free_length ? *f.free_length : (ma.p_W - mb.p_W).norm();
-      s.addForce(makeSpringDamper(f.name, a, a->addMarker(ma), b, b->addMarker(mb), f.stiffness,
+      s.forces.push_back(makeSpringDamper(f.name, a, a->addMarker(ma), b, b->addMarker(mb), f.stiffness,
                                   f.damping, l0));
       break;
     }
@@ -86,6 +100,77 @@ BodyContext contextOf(const spec::Model& model, const spec::Body& body) {
   for (const auto& j : model.joints) add(j.a), add(j.b);
   for (const auto& f : model.forces) add(f.at), add(f.a), add(f.b);
   return c;
+}
+
+std::vector<int> range(int start, int count) {
+  std::vector<int> r(count);
+  for (int i = 0; i < count; ++i) r[i] = start + i;
+  return r;
+}
+// Global indices of a body's local coordinates.
+std::vector<int> global(const Body& b, const std::vector<int>& local) {
+  std::vector<int> r(local.size());
+  for (size_t i = 0; i < local.size(); ++i) r[i] = b.offset() + local[i];
+  return r;
+}
+std::vector<int> concat(std::vector<int> a, const std::vector<int>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Pattern blocks: body (n_b x n_b), joint Phi_q (rows x n_ab) and transpose, joint Hessian
+// (n_ab x n_ab), intrinsic Phi_q and transpose, force Jacobian (n_ab x n_ab).
+void declarePattern(Model& m) {
+  m.pattern = SparsePattern(m.n + m.m);
+  SparsePattern& P = m.pattern;
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    const Body& b = *m.bodies[i];
+    std::vector<int> ids;
+    for (const auto& idx : b.matrixBlocks()) ids.push_back(P.addBlock(global(b, idx), global(b, idx)));
+    m.body_blocks.push_back(std::move(ids));
+    const auto rows = range(m.n + m.body_row[i], b.intrinsicRows());
+    m.intr_J.push_back(P.addBlock(rows, range(b.offset(), b.size())));
+    m.intr_JT.push_back(P.addBlock(range(b.offset(), b.size()), rows));
+  }
+  for (size_t j = 0; j < m.constraints.size(); ++j) {
+    const Constraint& c = *m.constraints[j];
+    const auto cols = concat(global(c.bodyA(), c.depsA()), global(c.bodyB(), c.depsB()));
+    const auto rows = range(m.n + m.joint_row[j], c.rows());
+    m.joint_J.push_back(P.addBlock(rows, cols));
+    m.joint_JT.push_back(P.addBlock(cols, rows));
+    m.joint_H.push_back(P.addBlock(cols, cols));
+    for (int r : rows) m.joint_diag.push_back(P.addBlock({r}, {r}));
+  }
+  for (const auto& f : m.forces) {
+    const auto cols = concat(global(f->bodyA(), f->depsA()), global(f->bodyB(), f->depsB()));
+    m.force_block.push_back(P.addBlock(cols, cols));
+  }
+  P.finalize();
+}
+
+// Coordinates: bodies in order. Constraint rows: joints, then intrinsic rows. Moves the
+// elements into the model (from here on const) and declares the pattern.
+void freeze(Builder& s, Model& m) {
+  for (auto& b : s.bodies) {
+    b->setOffset(m.n);
+    m.body_offset.push_back(m.n);
+    m.n += b->size();
+  }
+  for (auto& c : s.constraints) {
+    m.joint_row.push_back(m.m);
+    m.m += c->rows();
+  }
+  m.joint_rows = m.m;
+  for (auto& b : s.bodies) {
+    m.body_row.push_back(m.m);
+    m.m += b->intrinsicRows();
+  }
+  for (auto& b : s.bodies) m.bodies.push_back(std::move(b));
+  for (auto& c : s.constraints) m.constraints.push_back(std::move(c));
+  for (auto& f : s.forces) m.forces.push_back(std::move(f));
+  declarePattern(m);
+  m.scale = VecX::Zero(m.n);
+  for (const auto& b : m.bodies) b->coordinateScale(m.scale.segment(b->offset(), b->size()));
 }
 
 }  // namespace
@@ -125,38 +210,40 @@ MarkerSpec resolvePoint(const spec::Model& model, const spec::PointRef& p, const
   return m;
 }
 
-int addPointMarker(MultibodySystem& system, const spec::Model& model, const spec::PointRef& p,
-                   Body*& body) {
-  body = systemBody(system, p.body);
-  return body->addMarker(resolvePoint(model, p, Mat3::Identity(), nullptr));
-}
-
-std::unique_ptr<MultibodySystem> compileSystem(const spec::Model& model,
-                                               std::vector<spec::Issue>& errors) {
-  auto system = std::make_unique<MultibodySystem>();
-  system->setGravity(vec(model.gravity));
+std::shared_ptr<const Model> compileSystem(const spec::Model& model,
+                                           std::vector<spec::Issue>& errors) {
+  Builder s;
+  s.bodies.push_back(std::make_unique<Ground>());
   const size_t before = errors.size();
   for (const auto& b : model.bodies)
-    if (auto body = makeBody(b, contextOf(model, b), errors)) system->addBody(std::move(body));
+    if (auto body = makeBody(b, contextOf(model, b), errors)) s.bodies.push_back(std::move(body));
   if (errors.size() > before) return nullptr;
   // Joints and forces: bad expressions and points are reported, all of them.
   for (const auto& j : model.joints) {
     try {
-      addJoint(*system, model, j);
+      addJoint(s, model, j);
     } catch (const std::exception& e) {
       errors.push_back({j.path, e.what()});
     }
   }
   for (const auto& f : model.forces) {
     try {
-      addForce(*system, model, f);
+      addForce(s, model, f);
     } catch (const std::exception& e) {
       errors.push_back({f.path, e.what()});
     }
   }
   if (errors.size() > before) return nullptr;
-  system->finalize();
-  return system;
+  auto out = std::make_shared<Model>();
+  out->gravity = vec(model.gravity);
+  // The sensors' points (position, velocity) are markers too.
+  for (const auto& sp : model.sensors) {
+    Body* body = nullptr;
+    const bool point = sp.type == spec::SensorType::Position || sp.type == spec::SensorType::Velocity;
+    out->sensor_marker.push_back(point ? addPointMarker(s, model, sp.at, body) : -1);
+  }
+  freeze(s, *out);
+  return out;
 }
 
 }  // namespace flexmbd

@@ -25,17 +25,23 @@ std::vector<std::string> fullColumns(spec::SensorType t) {
 
 }  // namespace
 
-SensorSet::SensorSet(const spec::Model& model, MultibodySystem& system,
+SensorSet::SensorSet(const spec::Model& model, const Model& compiled,
                      std::vector<spec::Issue>& errors) {
   using T = spec::SensorType;
-  for (const auto& sp : model.sensors) {
+  if (compiled.sensor_marker.size() != model.sensors.size()) {
+    errors.push_back({"sensors", "the compiled model was not compiled from these sensors"});
+    return;
+  }
+  for (size_t k = 0; k < model.sensors.size(); ++k) {
+    const spec::Sensor& sp = model.sensors[k];
     Item item;
     item.type = sp.type;
     if (sp.type == T::Position || sp.type == T::Velocity) {
-      item.marker = addPointMarker(system, model, sp.at, item.body);
+      item.body = compiled.bodies[compiled.bodyIndex(sp.at.body)].get();
+      item.marker = compiled.sensor_marker[k];
     } else if (sp.type == T::Orientation || sp.type == T::ModalCoordinates) {
-      const int b = system.bodyIndex(sp.body);
-      item.body = b >= 0 ? system.bodies()[b].get() : nullptr;
+      const int b = compiled.bodyIndex(sp.body);
+      item.body = b >= 0 ? compiled.bodies[b].get() : nullptr;
       Vec3 r;
       Eigen::Vector4d p;
       if (sp.type == T::ModalCoordinates) {
@@ -62,8 +68,8 @@ SensorSet::SensorSet(const spec::Model& model, MultibodySystem& system,
         continue;
       }
     } else if (sp.type == T::Reaction) {
-      for (size_t j = 0; j < system.constraints().size(); ++j)
-        if (system.constraints()[j]->name() == sp.joint) item.joint = static_cast<int>(j);
+      for (size_t j = 0; j < compiled.constraints.size(); ++j)
+        if (compiled.constraints[j]->name() == sp.joint) item.joint = static_cast<int>(j);
       if (item.joint < 0) {
         errors.push_back({sp.path + ".joint", "unknown joint '" + sp.joint + "'"});
         continue;
@@ -79,10 +85,10 @@ SensorSet::SensorSet(const spec::Model& model, MultibodySystem& system,
       errors.push_back({sp.path + ".component", "unknown component '" + sp.component + "'"});
     items_.push_back(std::move(item));
   }
-  cv_ = VecX::Zero(system.numConstraints());
+  cv_ = VecX::Zero(compiled.m);
 }
 
-void SensorSet::full(MultibodySystem& sys, const State& s, const Item& it, double* out) {
+void SensorSet::full(SystemDae& sys, const State& s, const Item& it, double* out) {
   using T = spec::SensorType;
   auto seg = [&](const VecX& x, const Body& b) { return x.segment(b.offset(), b.size()); };
   switch (it.type) {
@@ -110,10 +116,10 @@ void SensorSet::full(MultibodySystem& sys, const State& s, const Item& it, doubl
     }
     case T::Reaction: {
       // Force and torque the joint exerts on its body a, at a's joint point (world axes).
-      const Constraint& c = *sys.constraints()[it.joint];
+      const Constraint& c = *sys.model().constraints[it.joint];
       const bool on_a = c.bodyA().size() > 0;
       const Body& b = on_a ? c.bodyA() : c.bodyB();
-      sys.jointForce(it.joint, on_a, s.lambda, Qa_);
+      jointForce(sys.model(), sys.data(), it.joint, on_a, s.lambda, Qa_);
       Vec3 F = Vec3::Zero(), T = Vec3::Zero();
       b.wrenchAt(on_a ? c.markerA() : c.markerB(), seg(s.q, b), Qa_, F, T);
       if (!on_a) F = -F, T = -T;
@@ -123,7 +129,7 @@ void SensorSet::full(MultibodySystem& sys, const State& s, const Item& it, doubl
     }
     case T::Energy: {
       double k, p, e;
-      sys.energies(s.t, s.q, s.v, k, p, e);
+      energies(sys.model(), sys.data(), s.t, s.q, s.v, k, p, e);
       out[0] = k, out[1] = p, out[2] = e, out[3] = k + p + e;
       break;
     }
@@ -141,7 +147,7 @@ void SensorSet::full(MultibodySystem& sys, const State& s, const Item& it, doubl
   }
 }
 
-void SensorSet::sample(MultibodySystem& sys, const State& s, double* out) {
+void SensorSet::sample(SystemDae& sys, const State& s, double* out) {
   sys.evaluate(s.t, s.q, s.v);
   for (const Item& it : items_) {
     full(sys, s, it, values_.data());

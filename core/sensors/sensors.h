@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "assembly/system.h"
+#include "model/model.h"
 #include "model/spec.h"
 #include "state/state.h"
 
@@ -12,23 +13,24 @@ namespace flexmbd {
 
 class SensorSet {
  public:
-  // Adds the markers the sensors need. Problems (with paths) go to `errors`.
-  SensorSet(const spec::Model& model, MultibodySystem& system, std::vector<spec::Issue>& errors);
+  // The sensors of `model`, on the markers compileSystem added for them (compiled.sensor_marker).
+  // Problems (with paths) go to `errors`.
+  SensorSet(const spec::Model& model, const Model& compiled, std::vector<spec::Issue>& errors);
 
   // Column names without "t" ("mid.x", "e.total", ...).
   const std::vector<std::string>& columns() const { return columns_; }
   // Values at s into out (columns().size()); evaluates the system at s.
-  void sample(MultibodySystem& system, const State& s, double* out);
+  void sample(SystemDae& system, const State& s, double* out);
 
  private:
   struct Item {
     spec::SensorType type;
-    Body* body = nullptr;
+    const Body* body = nullptr;
     int marker = -1;
     int joint = -1;
     std::vector<int> keep;  // indices of the sensor's full columns that are written
   };
-  void full(MultibodySystem& system, const State& s, const Item& item, double* values);
+  void full(SystemDae& system, const State& s, const Item& item, double* values);
 
   std::vector<Item> items_;
   std::vector<std::string> columns_;

@@ -66,7 +66,7 @@ TEST(InitialConditions, RedundantJointEquationsAreNamedAndTurnedOff) {
   EXPECT_EQ(again.status, "ok") << again.error;
   EXPECT_TRUE(again.warnings.empty());
   // Gruebler counts -2 dof; the linkage has 1: 3 redundant equations.
-  EXPECT_EQ(sim->system().inactiveRows().size(), 3u);
+  EXPECT_EQ(sim->data().inactive_rows.size(), 3u);
 }
 
 TEST(InitialConditions, ADuplicateDriverIsTurnedOffAndNamed) {

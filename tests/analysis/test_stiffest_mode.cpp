@@ -60,7 +60,7 @@ TEST(StiffestMode, FreeModalBeamIsItsHighestKeptMode) {
       "formulation": {"type": "modal", "modes": 6, "mode_set": "free"}}],
     "sensors": [], "solver": {"t_end": 0.01, "integrator": "hht", "step": 1e-3}})J");
   ASSERT_TRUE(sim);
-  const auto* modal = dynamic_cast<const ModalBody*>(sim->system().bodies()[sim->system().bodyIndex("beam")].get());
+  const auto* modal = dynamic_cast<const ModalBody*>(sim->compiledModel().bodies[sim->compiledModel().bodyIndex("beam")].get());
   ASSERT_TRUE(modal);
   const double highest = 2 * M_PI * modal->basis().frequencies_hz.maxCoeff();
   EXPECT_NEAR(estimate(*sim), highest, 0.02 * highest);

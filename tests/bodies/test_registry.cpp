@@ -10,7 +10,7 @@ namespace flexmbd {
 namespace {
 
 const RigidBodyData& dataOf(Simulation& sim, const std::string& name) {
-  auto& b = *sim.system().bodies()[sim.system().bodyIndex(name)];
+  auto& b = *sim.compiledModel().bodies[sim.compiledModel().bodyIndex(name)];
   return dynamic_cast<const RigidBody&>(b).data();
 }
 
@@ -59,7 +59,7 @@ TEST(BodyRegistry, ModalBeamsAndPlatesHaveAFrameAndOneCoordinatePerMode) {
     {"name": "sheet", "type": "plate", "origin": [0, 0, 1], "u": [0.3, 0, 0], "v": [0, 0.2, 0],
      "thickness": 0.002, "material": {"density": 7800, "youngs_modulus": 2e11},
      "formulation": {"type": "modal", "modes": 3, "fe_elements": [4, 4]}}]})J");
-  const auto& bodies = sim->system().bodies();
+  const auto& bodies = sim->compiledModel().bodies;
   EXPECT_EQ(bodies[1]->formulation(), "modal");
   EXPECT_EQ(bodies[1]->size(), 7 + 4);
   EXPECT_EQ(bodies[2]->size(), 7 + 3);

@@ -220,10 +220,10 @@ TEST(ExtremesStiffness, StubbyCableSagsUnderGravityAsEulerBernoulli) {
         R"J({"name": "clamp", "type": "fixed", "a": {"body": "bar", "s": 0}, "b": {"body": "ground"}})J";
     if (!clamped) json.replace(json.find(clamp), clamp.size(), "");
     auto sim = test::build(json);
-    MultibodySystem& sys = sim->system();
+    SystemDae& sys = sim->system();
     ASSERT_EQ(sys.numConstraints() > 0, clamped);
     VecX q, v;
-    sys.initialState(q, v);
+    initialState(sys.model(), q, v);
     sys.evaluate(0.0, q, v);
     sys.assembleKkt(VecX::Zero(q.size()), VecX::Zero(sys.numConstraints()), {0.0, 1.0, 0.0, 1.0});
     auto solver = makeKktSolver("klu");

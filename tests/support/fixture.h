@@ -70,12 +70,12 @@ namespace flexmbd::test {
 // Checks Phi_q, Phi_t, gamma, K = d(M a + Phi_q^T lambda - Q)/dq and C = -dQ/dv of the
 // assembled system against central finite differences, at a random state off the constraint
 // manifold (seed 7), with random a and lambda. Reference: the residual functions themselves.
-inline void checkSystemJacobians(MultibodySystem& sys, double perturbation = 0.05) {
+inline void checkSystemJacobians(SystemDae& sys, double perturbation = 0.05) {
   const int n = sys.numCoordinates(), m = sys.numConstraints();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   VecX q, v;
-  sys.initialState(q, v);
+  initialState(sys.model(), q, v);
   for (int i = 0; i < n; ++i) q[i] += perturbation * u(rng);  // off the manifold, p not unit
   const VecX a = VecX::NullaryExpr(n, [&] { return u(rng); });
   const VecX lambda = VecX::NullaryExpr(m, [&] { return 10 * u(rng); });

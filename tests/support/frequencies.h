@@ -14,7 +14,7 @@
 namespace flexmbd::test {
 
 // Frequencies (rad/s) above `floor` (1/s^2 on the eigenvalue), ascending.
-inline std::vector<double> naturalFrequencies(MultibodySystem& sys, double floor = 1e-3) {
+inline std::vector<double> naturalFrequencies(SystemDae& sys, double floor = 1e-3) {
   State s;
   consistentInitialConditions(sys, s, "klu");
   const int n = sys.numCoordinates(), m = sys.numConstraints();

@@ -160,25 +160,33 @@ void addDirectorAngularHessian(const double (&w)[3][NV], const Vec3& T, RefMat H
 template <class Element, int NV>
 class ElementBody : public Body {
  public:
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override {
+  using Body::addForces;
+  using Body::addIterationMatrix;
+  using Body::addMassTimes;
+  using Body::kineticEnergy;
+  using Body::strainEnergy;
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
+                 Workspace&) const override {
     elements_.addForces(q, v, g, Q);
   }
-  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out) const override {
+  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out, Workspace&) const override {
     elements_.addMassTimes(a, out);
   }
   std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
   void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
                           double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override {
+                          std::vector<MatX>& blocks, Workspace&) const override {
     elements_.addIterationMatrix(q, cM, cK, cC, blocks);
   }
-  double kineticEnergy(const CRefVec&, const CRefVec& v) const override {
+  double kineticEnergy(const CRefVec&, const CRefVec& v, Workspace&) const override {
     return elements_.kineticEnergy(v);
   }
   double potentialEnergy(const CRefVec& q, const Vec3& g) const override {
     return elements_.potentialEnergy(q, g);
   }
-  double strainEnergy(const CRefVec& q) const override { return elements_.strainEnergy(q); }
+  double strainEnergy(const CRefVec& q, Workspace&) const override {
+    return elements_.strainEnergy(q);
+  }
 
  protected:
   ElementBody(std::string name, ElementAssembly<Element, NV> elements)

@@ -35,12 +35,19 @@ Mat3 Adot(const Vec4& p, const Vec4& pd) {
 
 ModalBody::ModalBody(std::string name, ModalBodyData data)
     : Body(std::move(name)), data_(std::move(data)), n_(data_.basis.modes()), inv_(data_.basis),
-      all_(allCoordinates(7 + n_)), ws_(n_), a_(n_), ad_(n_), add_(n_), tmp_(n_), R_(7 + n_),
-      trdP_(n_), trZ_(n_), trV_(n_), dfr_a_(3, n_), dfp_a_(3, n_), dfp_ad_(3, n_), dRa_w_(n_, 3),
-      Kaa_(n_, n_), Caa_(n_, n_), dJw_(3, n_), KG1a_(VecX::Zero(n_)), KG2a_(VecX::Zero(n_)) {
+      all_(allCoordinates(7 + n_)) {
   data_.p0.normalize();
   gs_ = n_ > 0 && data_.KG1.rows() == n_ && data_.KG2.rows() == n_;
   D_ = data_.alpha * inv_.Maa + data_.beta * data_.basis.Kaa;
+}
+
+ModalWorkspace::ModalWorkspace(int n)
+    : s(n), a(n), ad(n), add(n), tmp(n), R(7 + n), trdP(n), trZ(n), trV(n), dfr_a(3, n),
+      dfp_a(3, n), dfp_ad(3, n), dRa_w(n, 3), Kaa(n, n), Caa(n, n), dJw(3, n),
+      KG1a(VecX::Zero(n)), KG2a(VecX::Zero(n)) {}
+
+std::unique_ptr<Workspace> ModalBody::makeWorkspace() const {
+  return std::make_unique<ModalWorkspace>(n_);
 }
 
 void ModalBody::coordinateScale(RefVec s) const {
@@ -162,30 +169,30 @@ bool ModalBody::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F
   return true;
 }
 
-void ModalBody::evaluateAt(const CRefVec& q, const CRefVec& v) const {
-  a_ = q.tail(n_);
-  ad_ = v.tail(n_);
-  ws_.positions(inv_, a_);
-  ws_.velocities(inv_, ad_);
+void ModalBody::evaluateAt(const CRefVec& q, const CRefVec& v, ModalWorkspace& ws) const {
+  ws.a = q.tail(n_);
+  ws.ad = v.tail(n_);
+  ws.s.positions(inv_, ws.a);
+  ws.s.velocities(inv_, ws.ad);
   if (gs_) {
-    KG1a_.noalias() = data_.KG1 * a_;
-    KG2a_.noalias() = data_.KG2 * a_;
+    ws.KG1a.noalias() = data_.KG1 * ws.a;
+    ws.KG2a.noalias() = data_.KG2 * ws.a;
   }
 }
 
-void ModalBody::residualAtRest(const CRefVec& q, const CRefVec& v, const Vec3& g,
-                               RefVec R) const {
+void ModalBody::residualAtRest(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec R,
+                               const ModalWorkspace& ws) const {
   const Vec4 p = q.segment<4>(kP), pd = v.segment<4>(kP);
   const Mat3 A = euler::A(p);
   const Mat34 G = euler::G(p);
   const Vec3 w = 2 * G * pd;
   const Vec3 b = -A.transpose() * g;
-  const ModalState& s = ws_;
+  const ModalState& s = ws.s;
   // Frame translation and rotation.
   R.segment<3>(kR) += A * (w.cross(w.cross(s.S)) + 2 * w.cross(s.S1ad)) - inv_.m * g;
   Vec3 H_w = s.W.trace() * w - s.W * w;
   Vec3 Jw_R1ad = s.J * w;
-  if (n_ > 0) Jw_R1ad.noalias() += inv_.R1 * ad_;
+  if (n_ > 0) Jw_R1ad.noalias() += inv_.R1 * ws.ad;
   R.segment<4>(kP) += 2 * G.transpose() * (s.S.cross(b) + w.cross(Jw_R1ad) + 2 * H_w);
   if (n_ == 0) return;
   // Modal coordinates: c + 2 e + S1^T b + K a + D a_dot.
@@ -195,34 +202,38 @@ void ModalBody::residualAtRest(const CRefVec& q, const CRefVec& v, const Vec3& g
     for (int be = 0; be < 3; ++be) Ra += N(al, be) * s.V[al][be];
   for (int g3 = 0; g3 < 3; ++g3) Ra -= 2 * w[g3] * s.Xad[g3];
   Ra.noalias() += inv_.S1.transpose() * b;
-  Ra.noalias() += data_.basis.Kaa * a_;
-  Ra.noalias() += D_ * ad_;
+  Ra.noalias() += data_.basis.Kaa * ws.a;
+  Ra.noalias() += D_ * ws.ad;
   // Geometric stiffening by the axial inertial loads (the r_dd part is in addMassTimes).
-  if (gs_) Ra += b[0] * KG1a_ + (w[1] * w[1] + w[2] * w[2]) * KG2a_;
+  if (gs_) Ra += b[0] * ws.KG1a + (w[1] * w[1] + w[2] * w[2]) * ws.KG2a;
 }
 
-void ModalBody::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
-  evaluateAt(q, v);
-  R_.setZero();
-  residualAtRest(q, v, g, R_);
-  Q -= R_;
+void ModalBody::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
+                          Workspace& w) const {
+  auto& ws = static_cast<ModalWorkspace&>(w);
+  evaluateAt(q, v, ws);
+  ws.R.setZero();
+  residualAtRest(q, v, g, ws.R, ws);
+  Q -= ws.R;
 }
 
-void ModalBody::addMassTimes(const CRefVec& q, const CRefVec& acc, RefVec out) const {
+void ModalBody::addMassTimes(const CRefVec& q, const CRefVec& acc, RefVec out,
+                             Workspace& w) const {
+  auto& ws = static_cast<ModalWorkspace&>(w);
   const Vec4 p = q.segment<4>(kP);
   const Mat3 A = euler::A(p);
   const Mat34 G = euler::G(p);
-  a_ = q.tail(n_);
-  ws_.positions(inv_, a_);
-  const ModalState& s = ws_;
+  ws.a = q.tail(n_);
+  ws.s.positions(inv_, ws.a);
+  const ModalState& s = ws.s;
   const Vec3 rdd = acc.segment<3>(kR);
   const Vec3 al = 2 * G * acc.segment<4>(kP);
   const Vec3 b = A.transpose() * rdd;
   Vec3 fr = al.cross(s.S), fp = s.S.cross(b) + s.J * al;
   if (n_ > 0) {
-    add_ = acc.tail(n_);
-    fr.noalias() += inv_.S1 * add_;
-    fp.noalias() += s.I * add_;
+    ws.add = acc.tail(n_);
+    fr.noalias() += inv_.S1 * ws.add;
+    fp.noalias() += s.I * ws.add;
   }
   out.segment<3>(kR) += inv_.m * rdd + A * fr;
   out.segment<4>(kP) += 2 * G.transpose() * fp;
@@ -230,32 +241,34 @@ void ModalBody::addMassTimes(const CRefVec& q, const CRefVec& acc, RefVec out) c
   auto oa = out.tail(n_);
   oa.noalias() += inv_.S1.transpose() * b;
   oa.noalias() += s.I.transpose() * al;
-  oa.noalias() += inv_.Maa * add_;
+  oa.noalias() += inv_.Maa * ws.add;
   if (gs_) {
-    KG1a_.noalias() = data_.KG1 * a_;
-    oa += b[0] * KG1a_;
+    ws.KG1a.noalias() = data_.KG1 * ws.a;
+    oa += b[0] * ws.KG1a;
   }
 }
 
 void ModalBody::addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& acc,
                                    const Vec3& g, double cM, double cK, double cC,
-                                   std::vector<MatX>& blocks) const {
+                                   std::vector<MatX>& blocks, Workspace& w) const {
+  auto& ws = static_cast<ModalWorkspace&>(w);
   MatX& out = blocks[0];
   const Coefficients c{cM, cK, cC};
-  evaluateAt(q, v);
-  ws_.rates(inv_, ad_);
-  if (n_ > 0) add_ = acc.tail(n_);
-  const TangentTerms t = tangentTerms(q, v, acc, g);
-  if (cM != 0.0) addMassMatrix(t, cM, out);
-  addTranslationRows(t, c, out);
-  addRotationRows(t, c, out);
+  evaluateAt(q, v, ws);
+  ws.s.rates(inv_, ws.ad);
+  if (n_ > 0) ws.add = acc.tail(n_);
+  const TangentTerms t = tangentTerms(q, v, acc, g, ws.s);
+  if (cM != 0.0) addMassMatrix(t, cM, out, ws.s);
+  addTranslationRows(t, c, out, ws);
+  addRotationRows(t, c, out, ws);
   if (n_ == 0) return;
-  addModalRows(t, c, out);
-  if (gs_) addGeometricStiffening(t.A, t.b, t.w, t.db_p, t.dw_p, t.dw_pd, cM, cK, cC, out);
+  addModalRows(t, c, out, ws);
+  if (gs_) addGeometricStiffening(t.A, t.b, t.w, t.db_p, t.dw_p, t.dw_pd, cM, cK, cC, out, ws);
 }
 
 ModalBody::TangentTerms ModalBody::tangentTerms(const CRefVec& q, const CRefVec& v,
-                                                const CRefVec& acc, const Vec3& g) const {
+                                                const CRefVec& acc, const Vec3& g,
+                                                const ModalState& s) const {
   TangentTerms t;
   t.p = q.segment<4>(kP);
   const Vec4 pd = v.segment<4>(kP), pdd = acc.segment<4>(kP);
@@ -265,9 +278,9 @@ ModalBody::TangentTerms ModalBody::tangentTerms(const CRefVec& q, const CRefVec&
   t.al = 2 * t.G * pdd;
   const Vec3 y = acc.segment<3>(kR) - g;
   t.b = t.A.transpose() * y;
-  t.Sx = skew(ws_.S);
+  t.Sx = skew(s.S);
   t.wx = skew(t.w);
-  t.H = ws_.W.trace() * Mat3::Identity() - ws_.W;
+  t.H = s.W.trace() * Mat3::Identity() - s.W;
   // Derivatives of omega, alpha and b with respect to p, and of omega to p_dot.
   t.dw_p = -2 * euler::G(pd);
   t.dal_p = -2 * euler::G(pdd);
@@ -276,9 +289,9 @@ ModalBody::TangentTerms ModalBody::tangentTerms(const CRefVec& q, const CRefVec&
   return t;
 }
 
-void ModalBody::addMassMatrix(const TangentTerms& t, double cM, MatX& out) const {
+void ModalBody::addMassMatrix(const TangentTerms& t, double cM, MatX& out,
+                              const ModalState& s) const {
   const int n = n_;
-  const ModalState& s = ws_;
   const Mat34 Mrp = -2 * t.A * t.Sx * t.G;
   out.block<3, 3>(kR, kR).diagonal().array() += cM * inv_.m;
   out.block<3, 4>(kR, kP) += cM * Mrp;
@@ -294,33 +307,34 @@ void ModalBody::addMassMatrix(const TangentTerms& t, double cM, MatX& out) const
 }
 
 // Frame translation rows: R_r = m r_dd + A f_r - m g.
-void ModalBody::addTranslationRows(const TangentTerms& t, const Coefficients& c,
-                                   MatX& out) const {
+void ModalBody::addTranslationRows(const TangentTerms& t, const Coefficients& c, MatX& out,
+                                   ModalWorkspace& ws) const {
   const int n = n_;
-  const ModalState& s = ws_;
+  const ModalState& s = ws.s;
   const Vec3& w = t.w;
   Vec3 fr = t.al.cross(s.S) + w.cross(w.cross(s.S)) + 2 * w.cross(s.S1ad);
-  if (n > 0) fr.noalias() += inv_.S1 * add_;
+  if (n > 0) fr.noalias() += inv_.S1 * ws.add;
   const Mat3 dfr_w = w.dot(s.S) * Mat3::Identity() + w * s.S.transpose() -
                      2 * s.S * w.transpose() - 2 * skew(s.S1ad);
   out.block<3, 4>(kR, kP) +=
       c.K * (euler::Jp(t.p, fr) + t.A * (-t.Sx * t.dal_p + dfr_w * t.dw_p));
   out.block<3, 4>(kR, kP) += c.C * t.A * dfr_w * t.dw_pd;
   if (n == 0) return;
-  dfr_a_.noalias() = (skew(t.al) + t.wx * t.wx) * inv_.S1;
-  out.block(kR, kA, 3, n) += c.K * t.A.lazyProduct(dfr_a_);
+  ws.dfr_a.noalias() = (skew(t.al) + t.wx * t.wx) * inv_.S1;
+  out.block(kR, kA, 3, n) += c.K * t.A.lazyProduct(ws.dfr_a);
   out.block(kR, kA, 3, n) += (2 * c.C) * Mat3(t.A * t.wx).lazyProduct(inv_.S1);
 }
 
 // Frame rotation rows: R_p = 2 G^T f_p.
-void ModalBody::addRotationRows(const TangentTerms& t, const Coefficients& c, MatX& out) const {
+void ModalBody::addRotationRows(const TangentTerms& t, const Coefficients& c, MatX& out,
+                                ModalWorkspace& ws) const {
   const int n = n_;
-  const ModalState& s = ws_;
+  const ModalState& s = ws.s;
   const Vec3 &w = t.w, &al = t.al;
   Vec3 Jw_R1ad = s.J * w;
-  if (n > 0) Jw_R1ad.noalias() += inv_.R1 * ad_;
+  if (n > 0) Jw_R1ad.noalias() += inv_.R1 * ws.ad;
   Vec3 fp = s.S.cross(t.b) + s.J * al + w.cross(Jw_R1ad) + 2 * t.H * w;
-  if (n > 0) fp.noalias() += s.I * add_;
+  if (n > 0) fp.noalias() += s.I * ws.add;
   const Mat3 dfp_w = t.wx * s.J - skew(Jw_R1ad) + 2 * t.H;
   out.block<4, 4>(kP, kP) +=
       c.K * (2 * euler::L(fp) +
@@ -329,85 +343,88 @@ void ModalBody::addRotationRows(const TangentTerms& t, const Coefficients& c, Ma
   if (n == 0) return;
   // d f_p / d a, row by row: d(J y)/da row gm = tr(dP) y_gm - sum_be dP[gm][be] y_be for
   // y = alpha (and omega, below), plus d(I a_dd)/da row gm = (X[gm] a_dd)^T.
-  trdP_ = s.dP[0][0] + s.dP[1][1] + s.dP[2][2];
-  dfp_a_.noalias() = -skew(t.b) * inv_.S1;
+  ws.trdP = s.dP[0][0] + s.dP[1][1] + s.dP[2][2];
+  ws.dfp_a.noalias() = -skew(t.b) * inv_.S1;
   for (int gm = 0; gm < 3; ++gm) {
-    auto row = dfp_a_.row(gm);
-    row += al[gm] * trdP_.transpose();
+    auto row = ws.dfp_a.row(gm);
+    row += al[gm] * ws.trdP.transpose();
     for (int be = 0; be < 3; ++be) row -= al[be] * s.dP[gm][be].transpose();
-    tmp_.noalias() = inv_.X[gm] * add_;
-    row += tmp_.transpose();
-    dJw_.row(gm) = w[gm] * trdP_.transpose();
-    for (int be = 0; be < 3; ++be) dJw_.row(gm) -= w[be] * s.dP[gm][be].transpose();
+    ws.tmp.noalias() = inv_.X[gm] * ws.add;
+    row += ws.tmp.transpose();
+    ws.dJw.row(gm) = w[gm] * ws.trdP.transpose();
+    for (int be = 0; be < 3; ++be) ws.dJw.row(gm) -= w[be] * s.dP[gm][be].transpose();
   }
   // omega x d(J omega)/da, then 2 d(H omega)/da and 2 d(H omega)/da_dot.
-  dfp_a_.noalias() += t.wx * dJw_;
-  trZ_ = s.Z[0][0] + s.Z[1][1] + s.Z[2][2];
-  trV_ = s.V[0][0] + s.V[1][1] + s.V[2][2];
-  dfp_ad_.noalias() = t.wx * inv_.R1;
+  ws.dfp_a.noalias() += t.wx * ws.dJw;
+  ws.trZ = s.Z[0][0] + s.Z[1][1] + s.Z[2][2];
+  ws.trV = s.V[0][0] + s.V[1][1] + s.V[2][2];
+  ws.dfp_ad.noalias() = t.wx * inv_.R1;
   for (int gm = 0; gm < 3; ++gm) {
-    dfp_a_.row(gm) += 2 * w[gm] * trZ_.transpose();
-    dfp_ad_.row(gm) += 2 * w[gm] * trV_.transpose();
+    ws.dfp_a.row(gm) += 2 * w[gm] * ws.trZ.transpose();
+    ws.dfp_ad.row(gm) += 2 * w[gm] * ws.trV.transpose();
     for (int be = 0; be < 3; ++be) {
-      dfp_a_.row(gm) -= 2 * w[be] * s.Z[gm][be].transpose();
-      dfp_ad_.row(gm) -= 2 * w[be] * s.V[gm][be].transpose();
+      ws.dfp_a.row(gm) -= 2 * w[be] * s.Z[gm][be].transpose();
+      ws.dfp_ad.row(gm) -= 2 * w[be] * s.V[gm][be].transpose();
     }
   }
-  out.block(kP, kA, 4, n) += (2 * c.K) * t.G.transpose().lazyProduct(dfp_a_);
-  out.block(kP, kA, 4, n) += (2 * c.C) * t.G.transpose().lazyProduct(dfp_ad_);
+  out.block(kP, kA, 4, n) += (2 * c.K) * t.G.transpose().lazyProduct(ws.dfp_a);
+  out.block(kP, kA, 4, n) += (2 * c.C) * t.G.transpose().lazyProduct(ws.dfp_ad);
 }
 
 // Modal rows: R_a = S1^T b + I^T alpha + Maa a_dd + c + 2 e + K a + D a_dot.
-void ModalBody::addModalRows(const TangentTerms& t, const Coefficients& c, MatX& out) const {
+void ModalBody::addModalRows(const TangentTerms& t, const Coefficients& c, MatX& out,
+                             ModalWorkspace& ws) const {
   const int n = n_;
-  const ModalState& s = ws_;
+  const ModalState& s = ws.s;
   const Vec3 &w = t.w, &al = t.al;
   // d(c + 2 e)/d omega, column k.
   for (int k = 0; k < 3; ++k) {
-    auto col = dRa_w_.col(k);
+    auto col = ws.dRa_w.col(k);
     col = -2 * w[k] * (s.V[0][0] + s.V[1][1] + s.V[2][2]) - 2 * s.Xad[k];
     for (int be = 0; be < 3; ++be) col += w[be] * (s.V[k][be] + s.V[be][k]);
   }
   out.block(kA, kP, n, 4) += c.K * inv_.S1.transpose().lazyProduct(t.db_p);
   out.block(kA, kP, n, 4) += c.K * s.I.transpose().lazyProduct(t.dal_p);
-  out.block(kA, kP, n, 4) += c.K * dRa_w_.lazyProduct(t.dw_p);
-  out.block(kA, kP, n, 4) += c.C * dRa_w_.lazyProduct(t.dw_pd);
+  out.block(kA, kP, n, 4) += c.K * ws.dRa_w.lazyProduct(t.dw_p);
+  out.block(kA, kP, n, 4) += c.C * ws.dRa_w.lazyProduct(t.dw_pd);
   const Mat3 N = w * w.transpose() - w.squaredNorm() * Mat3::Identity();
-  Kaa_ = data_.basis.Kaa;
-  Caa_ = D_;
+  ws.Kaa = data_.basis.Kaa;
+  ws.Caa = D_;
   for (int gm = 0; gm < 3; ++gm) {
-    Kaa_ -= al[gm] * inv_.X[gm];
-    Caa_ -= 2 * w[gm] * inv_.X[gm];
+    ws.Kaa -= al[gm] * inv_.X[gm];
+    ws.Caa -= 2 * w[gm] * inv_.X[gm];
   }
   for (int a1 = 0; a1 < 3; ++a1)
-    for (int be = 0; be < 3; ++be) Kaa_ += N(a1, be) * inv_.C[a1][be];
-  out.block(kA, kA, n, n) += c.K * Kaa_ + c.C * Caa_;
+    for (int be = 0; be < 3; ++be) ws.Kaa += N(a1, be) * inv_.C[a1][be];
+  out.block(kA, kA, n, n) += c.K * ws.Kaa + c.C * ws.Caa;
 }
 
 void ModalBody::addGeometricStiffening(const Mat3& A, const Vec3& b, const Vec3& w,
                                        const Mat34& db_p, const Mat34& dw_p, const Mat34& dw_pd,
-                                       double cM, double cK, double cC, MatX& out) const {
+                                       double cM, double cK, double cC, MatX& out,
+                                       const ModalWorkspace& ws) const {
   // R_a += (b_x KG1 + (w_y^2 + w_z^2) KG2) a, b = A^T (r_dd - g).
   const int n = n_;
   const double f2 = w[1] * w[1] + w[2] * w[2];
   const Eigen::RowVector4d df2_p = 2 * (w[1] * dw_p.row(1) + w[2] * dw_p.row(2));
   const Eigen::RowVector4d df2_pd = 2 * (w[1] * dw_pd.row(1) + w[2] * dw_pd.row(2));
   out.block(kA, kA, n, n) += cK * (b[0] * data_.KG1 + f2 * data_.KG2);
-  out.block(kA, kP, n, 4) += cK * KG1a_.lazyProduct(db_p.row(0));
-  out.block(kA, kP, n, 4) += cK * KG2a_.lazyProduct(df2_p);
-  out.block(kA, kP, n, 4) += cC * KG2a_.lazyProduct(df2_pd);
-  out.block(kA, kR, n, 3) += cM * KG1a_.lazyProduct(A.col(0).transpose());
+  out.block(kA, kP, n, 4) += cK * ws.KG1a.lazyProduct(db_p.row(0));
+  out.block(kA, kP, n, 4) += cK * ws.KG2a.lazyProduct(df2_p);
+  out.block(kA, kP, n, 4) += cC * ws.KG2a.lazyProduct(df2_pd);
+  out.block(kA, kR, n, 3) += cM * ws.KG1a.lazyProduct(A.col(0).transpose());
 }
 
-double ModalBody::kineticEnergy(const CRefVec& q, const CRefVec& v) const {
-  R_.setZero();
-  addMassTimes(q, v, R_);
-  double T = 0.5 * v.dot(R_);
+double ModalBody::kineticEnergy(const CRefVec& q, const CRefVec& v, Workspace& w) const {
+  auto& ws = static_cast<ModalWorkspace&>(w);
+  ws.R.setZero();
+  addMassTimes(q, v, ws.R, ws);
+  double T = 0.5 * v.dot(ws.R);
   // The geometric stiffening term of addMassTimes is a stiffness, not kinetic energy.
   if (gs_) {
     const Vec3 b = euler::A(q.segment<4>(kP)).transpose() * v.segment<3>(kR);
-    tmp_.noalias() = data_.KG1 * q.tail(n_);
-    T -= 0.5 * b[0] * v.tail(n_).dot(tmp_);
+    ws.tmp.noalias() = data_.KG1 * q.tail(n_);
+    T -= 0.5 * b[0] * v.tail(n_).dot(ws.tmp);
   }
   return T;
 }
@@ -418,10 +435,11 @@ double ModalBody::potentialEnergy(const CRefVec& q, const Vec3& g) const {
   return -g.dot(inv_.m * q.segment<3>(kR) + euler::A(q.segment<4>(kP)) * S);
 }
 
-double ModalBody::strainEnergy(const CRefVec& q) const {
+double ModalBody::strainEnergy(const CRefVec& q, Workspace& w) const {
+  auto& ws = static_cast<ModalWorkspace&>(w);
   if (n_ == 0) return 0.0;
-  tmp_.noalias() = data_.basis.Kaa * q.tail(n_);
-  return 0.5 * q.tail(n_).dot(tmp_);
+  ws.tmp.noalias() = data_.basis.Kaa * q.tail(n_);
+  return 0.5 * q.tail(n_).dot(ws.tmp);
 }
 
 bool ModalBody::framePose(const CRefVec& q, Vec3& r, Eigen::Vector4d& quat) const {

@@ -39,6 +39,15 @@ struct ModalBodyData {
   Eigen::MatrixXd KG1, KG2;
 };
 
+// A modal body's scratch for one Data (sized once; a step allocates nothing).
+struct ModalWorkspace final : Workspace {
+  explicit ModalWorkspace(int n);
+  ModalState s;                        // invariants at the last evaluation
+  VecX a, ad, add, tmp, R, trdP, trZ, trV;  // n (R: 7 + n)
+  MatX dfr_a, dfp_a, dfp_ad, dRa_w, Kaa, Caa, dJw;
+  VecX KG1a, KG2a;                     // KG1 a, KG2 a at the last evaluation (n)
+};
+
 class ModalBody final : public Body {
  public:
   ModalBody(std::string name, ModalBodyData data);
@@ -64,15 +73,22 @@ class ModalBody final : public Body {
   void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
   bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const override;
 
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
-  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const override;
+  using Body::addForces;
+  using Body::addIterationMatrix;
+  using Body::addMassTimes;
+  using Body::kineticEnergy;
+  using Body::strainEnergy;
+  std::unique_ptr<Workspace> makeWorkspace() const override;
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
+                 Workspace& ws) const override;
+  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out, Workspace& ws) const override;
   void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
-                          double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override;
+                          double cM, double cK, double cC, std::vector<MatX>& blocks,
+                          Workspace& ws) const override;
 
-  double kineticEnergy(const CRefVec& q, const CRefVec& v) const override;
+  double kineticEnergy(const CRefVec& q, const CRefVec& v, Workspace& ws) const override;
   double potentialEnergy(const CRefVec& q, const Vec3& g) const override;
-  double strainEnergy(const CRefVec& q) const override;
+  double strainEnergy(const CRefVec& q, Workspace& ws) const override;
   bool framePose(const CRefVec& q, Vec3& r, Eigen::Vector4d& quat) const override;
 
   int intrinsicRows() const override { return 1; }
@@ -92,8 +108,8 @@ class ModalBody final : public Body {
     std::array<MatX, 4> W;
     MatX Psi;
   };
-  // Loads (a, a_dot) into ws_ and evaluates the invariants there.
-  void evaluateAt(const CRefVec& q, const CRefVec& v) const;
+  // Loads (a, a_dot) into ws and evaluates the invariants there.
+  void evaluateAt(const CRefVec& q, const CRefVec& v, ModalWorkspace& ws) const;
   // The iteration matrix in stages (addIterationMatrix), sharing the frame's terms.
   struct Coefficients {
     double M, K, C;
@@ -105,18 +121,22 @@ class ModalBody final : public Body {
     Vec3 w, al, b;                              // omega, alpha (body axes), A^T (r_dd - g)
   };
   TangentTerms tangentTerms(const CRefVec& q, const CRefVec& v, const CRefVec& acc,
-                            const Vec3& g) const;
-  void addMassMatrix(const TangentTerms& t, double cM, MatX& out) const;
-  void addTranslationRows(const TangentTerms& t, const Coefficients& c, MatX& out) const;
-  void addRotationRows(const TangentTerms& t, const Coefficients& c, MatX& out) const;
-  void addModalRows(const TangentTerms& t, const Coefficients& c, MatX& out) const;
+                            const Vec3& g, const ModalState& s) const;
+  void addMassMatrix(const TangentTerms& t, double cM, MatX& out, const ModalState& s) const;
+  void addTranslationRows(const TangentTerms& t, const Coefficients& c, MatX& out,
+                          ModalWorkspace& ws) const;
+  void addRotationRows(const TangentTerms& t, const Coefficients& c, MatX& out,
+                       ModalWorkspace& ws) const;
+  void addModalRows(const TangentTerms& t, const Coefficients& c, MatX& out,
+                    ModalWorkspace& ws) const;
   // The geometric stiffening terms of the iteration matrix.
   void addGeometricStiffening(const Mat3& A, const Vec3& b, const Vec3& w,
                               const euler::Mat34& db_p, const euler::Mat34& dw_p,
                               const euler::Mat34& dw_pd, double cM, double cK, double cC,
-                              MatX& out) const;
+                              MatX& out, const ModalWorkspace& ws) const;
   // Inertial, gravity, elastic and damping terms of R with q_dd = 0 (R0 = -Q).
-  void residualAtRest(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec R) const;
+  void residualAtRest(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec R,
+                      const ModalWorkspace& ws) const;
 
   ModalBodyData data_;
   int n_;
@@ -124,12 +144,7 @@ class ModalBody final : public Body {
   MatX D_;  // modal damping matrix
   std::vector<Marker> markers_;
   std::vector<int> all_;
-  // Workspace (sized at construction; a step allocates nothing).
-  mutable ModalState ws_;
-  mutable VecX a_, ad_, add_, tmp_, R_, trdP_, trZ_, trV_;
-  mutable MatX dfr_a_, dfp_a_, dfp_ad_, dRa_w_, Kaa_, Caa_, dJw_;
-  bool gs_ = false;              // geometric stiffening on
-  mutable VecX KG1a_, KG2a_;     // KG1 a, KG2 a at the last evaluateAt / addMassTimes
+  bool gs_ = false;  // geometric stiffening on
 };
 
 }  // namespace flexmbd

@@ -68,7 +68,8 @@ bool RigidBody::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F
   return true;
 }
 
-void RigidBody::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
+void RigidBody::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
+                          Workspace&) const {
   const Vec4 p = quat(q);
   const Vec4 pd = v.segment<4>(3);
   Q.head<3>() += data_.mass * g;
@@ -77,7 +78,7 @@ void RigidBody::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, Ref
   Q.segment<4>(3) += 8 * Gd.transpose() * (data_.inertia * (Gd * p));
 }
 
-void RigidBody::addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const {
+void RigidBody::addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out, Workspace&) const {
   const euler::Mat34 G = euler::G(quat(q));
   out.head<3>() += data_.mass * a.head<3>();
   out.segment<4>(3) += 4 * G.transpose() * (data_.inertia * (G * a.segment<4>(3)));
@@ -85,7 +86,7 @@ void RigidBody::addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) con
 
 void RigidBody::addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a,
                                    const Vec3&, double cM, double cK, double cC,
-                                   std::vector<MatX>& blocks) const {
+                                   std::vector<MatX>& blocks, Workspace&) const {
   MatX& out = blocks[0];
   const Vec4 p = quat(q);
   const Vec4 pd = v.segment<4>(3);
@@ -109,7 +110,7 @@ void RigidBody::addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRe
   }
 }
 
-double RigidBody::kineticEnergy(const CRefVec& q, const CRefVec& v) const {
+double RigidBody::kineticEnergy(const CRefVec& q, const CRefVec& v, Workspace&) const {
   const Vec3 omega_B = 2 * euler::G(quat(q)) * v.segment<4>(3);
   return 0.5 * data_.mass * v.head<3>().squaredNorm() + 0.5 * omega_B.dot(data_.inertia * omega_B);
 }

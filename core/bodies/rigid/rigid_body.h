@@ -38,13 +38,19 @@ class RigidBody final : public Body {
   void addAngularHessian(int marker, const CRefVec& q, const Vec3& T, RefMat H) const override;
   bool wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const override;
 
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const override;
-  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out) const override;
+  using Body::addForces;
+  using Body::addIterationMatrix;
+  using Body::addMassTimes;
+  using Body::kineticEnergy;
+  using Body::strainEnergy;
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
+                 Workspace& ws) const override;
+  void addMassTimes(const CRefVec& q, const CRefVec& a, RefVec out, Workspace& ws) const override;
   void addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRefVec& a, const Vec3& g,
-                          double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const override;
+                          double cM, double cK, double cC, std::vector<MatX>& blocks,
+                          Workspace& ws) const override;
 
-  double kineticEnergy(const CRefVec& q, const CRefVec& v) const override;
+  double kineticEnergy(const CRefVec& q, const CRefVec& v, Workspace& ws) const override;
   double potentialEnergy(const CRefVec& q, const Vec3& g) const override;
   bool framePose(const CRefVec& q, Vec3& r, Eigen::Vector4d& quat) const override;
 

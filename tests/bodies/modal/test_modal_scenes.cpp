@@ -254,7 +254,7 @@ TEST(ModalScenes, ModesFromAFileMatchTheBuiltInFeBeam) {
   // Reference: the free-free Euler-Bernoulli rod, f1 = 4.730^2 / (2 pi L^2) sqrt(EI / rho A)
   // (302 Hz); lumped masses on 10 elements come out a few percent low.
   auto file = test::build(test::readModel("slider-crank-modes-file.json"));
-  const auto* a = dynamic_cast<const ModalBody*>(file->system().bodies()[2].get());
+  const auto* a = dynamic_cast<const ModalBody*>(file->compiledModel().bodies[2].get());
   ASSERT_NE(a, nullptr);
   const double d = 0.006, E = 7e10, rho = 2700, L = 0.3;
   const double EI = E * M_PI * std::pow(d, 4) / 64, rhoA = rho * M_PI * d * d / 4;
@@ -428,7 +428,7 @@ TEST(ModalScenes, ModalCoordinateScalesAreTheAmplitudesThatMoveTheBodyByAMetre) 
     auto sim = test::build(test::readModel(file));
     const VecX& scale = sim->system().coordinateScale();
     int checked = 0;
-    for (const auto& body : sim->system().bodies()) {
+    for (const auto& body : sim->compiledModel().bodies) {
       const auto* modal = dynamic_cast<const ModalBody*>(body.get());
       if (!modal) continue;
       const ModalBasis& b = modal->basis();
