@@ -32,7 +32,8 @@ void checkIntegrator(const spec::Model& model, std::vector<spec::Issue>& errors,
   try {
     makeIntegrator(model.solver.integrator, IntegratorOptions{});
   } catch (const std::invalid_argument& e) {
-    errors.insert(errors.begin() + static_cast<long>(at), spec::Issue{"solver.integrator", e.what()});
+    errors.insert(errors.begin() + static_cast<long>(at),
+                  spec::Issue{"solver.integrator", e.what()});
   }
 }
 

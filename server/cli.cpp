@@ -180,10 +180,11 @@ int modes(const std::vector<std::string>& args) {
     std::cerr << args[0] << ": no body '" << args[1] << "'\n";
     return 2;
   }
-  const auto* modal = dynamic_cast<const ModalBody*>(m.sim->compiledModel().bodies[b].get());
+  const Body& body = *m.sim->compiledModel().bodies[b];
+  const auto* modal = dynamic_cast<const ModalBody*>(&body);
   if (!modal) {
-    std::cerr << args[0] << ": body '" << args[1] << "' is "
-              << m.sim->compiledModel().bodies[b]->formulation() << ", not modal: it has no modes\n";
+    std::cerr << args[0] << ": body '" << args[1] << "' is " << body.formulation()
+              << ", not modal: it has no modes\n";
     return 2;
   }
   // The kept frequencies (Hz), one per line, lowest first; how they were found on stderr.

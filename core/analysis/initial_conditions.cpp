@@ -81,11 +81,11 @@ InitialConditionsReport consistentInitialConditions(SystemDae& sys, State& s,
     sys.evaluate(s.t, s.q, s.v);
     const SparseMatrix J = constraintJacobian(sys);
     if (m <= 3000) {
-      int joint_rows = 0;
-      for (const auto& c : sys.model().constraints) joint_rows += c->rows();
+      const int joint_rows = sys.model().joint_rows;
       const std::vector<int> drop = dependentRows(sys, J, joint_rows);
       if (std::any_of(drop.begin(), drop.end(), [&](int r) { return r >= joint_rows; }))
-        throw std::runtime_error("redundant constraints at t = 0: " + rowNames(sys.model(), drop) +
+        throw std::runtime_error("redundant constraints at t = 0: " +
+                                 rowNames(sys.model(), drop) +
                                  " (remove them or use joints with fewer equations)");
       if (!drop.empty()) {
         deactivateRows(sys.model(), sys.data(), drop);

@@ -126,7 +126,8 @@ void declarePattern(Model& m) {
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     const Body& b = *m.bodies[i];
     std::vector<int> ids;
-    for (const auto& idx : b.matrixBlocks()) ids.push_back(P.addBlock(global(b, idx), global(b, idx)));
+    for (const auto& idx : b.matrixBlocks())
+      ids.push_back(P.addBlock(global(b, idx), global(b, idx)));
     m.body_blocks.push_back(std::move(ids));
     const auto rows = range(m.n + m.body_row[i], b.intrinsicRows());
     m.intr_J.push_back(P.addBlock(rows, range(b.offset(), b.size())));
@@ -239,7 +240,8 @@ std::shared_ptr<const Model> compileSystem(const spec::Model& model,
   // The sensors' points (position, velocity) are markers too.
   for (const auto& sp : model.sensors) {
     Body* body = nullptr;
-    const bool point = sp.type == spec::SensorType::Position || sp.type == spec::SensorType::Velocity;
+    using T = spec::SensorType;
+    const bool point = sp.type == T::Position || sp.type == T::Velocity;
     out->sensor_marker.push_back(point ? addPointMarker(s, model, sp.at, body) : -1);
   }
   freeze(s, *out);
