@@ -60,6 +60,10 @@ std::unique_ptr<Simulation> Simulation::create(std::shared_ptr<const Model> comp
                                                const spec::Model& model,
                                                std::vector<spec::Issue>& errors) {
   const size_t before = errors.size();
+  if (!compiled) {
+    errors.push_back({"", "no compiled model"});
+    return nullptr;
+  }
   checkIntegrator(model, errors, before);
   std::unique_ptr<Simulation> sim(new Simulation());
   sim->model_ = model;
