@@ -83,6 +83,8 @@ struct Case {
   double rtol;  // 0: fixed step; else adaptive (sub-steps, error norm, the shared stepper)
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.integrator << " rtol " << c.rtol; }
+
 // Every registered integrator at a fixed step and adaptive.
 std::vector<Case> everyIntegratorFixedAndAdaptive() {
   std::vector<Case> cases;

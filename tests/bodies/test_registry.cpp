@@ -18,7 +18,7 @@ namespace flexmbd {
 namespace {
 
 const RigidBodyData& dataOf(Simulation& sim, const std::string& name) {
-  auto& b = *sim.system().bodies()[sim.system().bodyIndex(name)];
+  auto& b = *sim.compiledModel().bodies[sim.compiledModel().bodyIndex(name)];
   return dynamic_cast<const RigidBody&>(b).data();
 }
 
@@ -67,7 +67,7 @@ TEST(BodyRegistry, ModalBeamsAndPlatesHaveAFrameAndOneCoordinatePerMode) {
     {"name": "sheet", "type": "plate", "origin": [0, 0, 1], "u": [0.3, 0, 0], "v": [0, 0.2, 0],
      "thickness": 0.002, "material": {"density": 7800, "youngs_modulus": 2e11},
      "formulation": {"type": "modal", "modes": 3, "fe_elements": [4, 4]}}]})J");
-  const auto& bodies = sim->system().bodies();
+  const auto& bodies = sim->compiledModel().bodies;
   EXPECT_EQ(bodies[1]->formulation(), "modal");
   EXPECT_EQ(bodies[1]->size(), 7 + 4);
   EXPECT_EQ(bodies[2]->size(), 7 + 3);
@@ -91,7 +91,7 @@ TEST(BodyRegistry, EveryFormulationPassesAnAssembledJacobianCheckWithAJointATorq
     for (const FormulationUse& use : f->uses) {
       // The body says whether its markers carry a full frame (a fixed joint needs none).
       auto clamped = test::build(test::hangingModel(*f, use.body_type, "fixed"));
-      const Body& body = *clamped->system().bodies()[clamped->system().bodyIndex("b")];
+      const Body& body = *clamped->compiledModel().bodies[clamped->compiledModel().bodyIndex("b")];
       const std::string hinge = body.frameAxes() == 3 ? "revolute" : "spherical";
       for (const std::string& joint : {hinge, std::string("fixed")}) {
         SCOPED_TRACE(f->name + " " + bodyTypeName(use.body_type) + " " + joint);
@@ -133,7 +133,7 @@ TEST(BodyRegistry, NamesAreUniqueAndFoundAndEveryFormulationCanBeBuiltAndDrawn) 
     EXPECT_EQ(f->deflection_check == DeflectionCheck::LinearModes, f->elastic_deflection != nullptr);
     for (const FormulationUse& use : f->uses) {
       auto sim = test::build(test::hangingModel(*f, use.body_type, "fixed"));
-      const Body& body = *sim->system().bodies()[sim->system().bodyIndex("b")];
+      const Body& body = *sim->compiledModel().bodies[sim->compiledModel().bodyIndex("b")];
       EXPECT_EQ(body.formulation(), f->name);
       spec::Body b = sim->model().bodies[0];
       EXPECT_EQ(formulationOf(b), f);

@@ -17,10 +17,9 @@ struct DaeAtStart {
 };
 
 inline DaeAtStart daeOf(Simulation& sim) {
-  MultibodySystem& system = sim.system();
   Eigen::VectorXd q, v;
-  system.initialState(q, v);
-  return {system, q, v};
+  initialState(sim.compiledModel(), q, v);
+  return {sim.system(), q, v};
 }
 
 // Checks the assembled K = d(M a + Phi_q^T lambda - Q)/dq, C = -dQ/dv and Phi_q (and its
