@@ -36,8 +36,8 @@ struct Candidate {
   double step = 0.0;
   std::optional<double> rtol;
   spec::Model model;  // the spec of this run
-  // Compiled once when the grid is prepared; the first run takes it.
-  mutable std::unique_ptr<Simulation> compiled;
+  // Compiled once when the grid is prepared; every run (and repeat) makes its own Data.
+  std::shared_ptr<const Model> compiled;
 };
 
 TradeoffRow rowOf(const Candidate& c) {
@@ -99,7 +99,7 @@ void build(const spec::Model& base, const std::string& base_dir, Candidate& c,
     LoadedModel loaded = loadVariant(m, base_dir, sets, Compile::Yes);
     found = std::move(loaded.issues);
     c.model = std::move(loaded.spec);
-    c.compiled = std::move(loaded.sim);
+    if (loaded.sim) c.compiled = loaded.sim->sharedModel();
   }
   issues.insert(issues.end(), found.begin(), found.end());
 }
@@ -125,11 +125,11 @@ Outcome runOnce(Simulation& sim, const std::atomic<bool>* cancel) {
   return o;
 }
 
-// Runs a candidate: its compiled simulation the first time, a fresh compile of its spec after.
+// Runs a candidate on a fresh Data of its compiled model (compiled again only if it was not).
 Outcome runCandidate(const Candidate& c, const std::atomic<bool>* cancel) {
-  std::unique_ptr<Simulation> sim = std::move(c.compiled);
   std::vector<spec::Issue> issues;
-  if (!sim) sim = Simulation::create(c.model, issues);
+  std::unique_ptr<Simulation> sim = c.compiled ? Simulation::create(c.compiled, c.model, issues)
+                                               : Simulation::create(c.model, issues);
   if (!sim) {
     Outcome o;
     o.result.status = "failed";
@@ -139,7 +139,7 @@ Outcome runCandidate(const Candidate& c, const std::atomic<bool>* cancel) {
   return runOnce(*sim, cancel);
 }
 
-// The least CPU time of `repeat` runs (each on a fresh simulation of the candidate's spec).
+// The least CPU time of `repeat` runs (each on a fresh Data of the candidate's one compile).
 Outcome runBest(const Candidate& c, int repeat, const std::atomic<bool>* cancel) {
   Outcome best = runCandidate(c, cancel);
   for (int k = 1; k < repeat && best.result.status == "ok"; ++k) {

@@ -38,18 +38,20 @@ int addPointMarker(Builder& s, const spec::Model& model, const spec::PointRef& p
   return body->addMarker(resolvePoint(model, p, Mat3::Identity(), nullptr));
 }
 
-// Unit tangent of a cable at t = 0 when `p` is on one, else nullptr.
-const Vec3* cableTangent(const spec::Model& model, const spec::PointRef& p, Vec3& out) {
+// Unit tangent at t = 0 when `p` is on a beam whose markers carry only that axis (a cable:
+// frameAxes() == 1), else nullptr.
+const Vec3* tangentOnlyFrame(Builder& s, const spec::Model& model, const spec::PointRef& p,
+                             Vec3& out) {
   const spec::Body* b = findBody(model, p.body);
-  if (!b || b->type != spec::BodyType::Beam || b->formulation.type != "ancf-cable") return nullptr;
+  if (!b || b->type != spec::BodyType::Beam || s.body(p.body)->frameAxes() != 1) return nullptr;
   out = (vec(b->to) - vec(b->from)).normalized();
   return &out;
 }
 
 void addJoint(Builder& s, const spec::Model& model, const spec::Joint& j) {
   Vec3 tangent;
-  const Vec3* t = cableTangent(model, j.a, tangent);
-  if (!t) t = cableTangent(model, j.b, tangent);
+  const Vec3* t = tangentOnlyFrame(s, model, j.a, tangent);
+  if (!t) t = tangentOnlyFrame(s, model, j.b, tangent);
   const Mat3 R = jointFrame(j, t);
   const MarkerSpec ma = resolvePoint(model, j.a, R, nullptr);
   const MarkerSpec mb = resolvePoint(model, j.b, R, &ma.p_W);
