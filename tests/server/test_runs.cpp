@@ -89,9 +89,14 @@ TEST(Runs, ShutdownCancelsRunningAndQueuedRunsAndRefusesNewOnes) {
   const auto running = start(m, longer), queued = start(m, longer);
   for (int i = 0; i < 200 && running->status().status != "running"; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // Shutdown cancels within a step: the run ends at most one status refresh (an output
+  // step of 1 s, or 1000 steps of 1 ms) after the time it had reached, far short of 1e4 s,
+  // and keeps its rows.
+  const double t_before = running->status().t;
   m.shutdown();
   EXPECT_EQ(running->status().status, "cancelled");
-  EXPECT_LT(running->status().t, 1e4);
+  EXPECT_LE(running->status().t, t_before + 2.0 + 1e-9);
+  EXPECT_GE(running->status().rows, 1u);
   EXPECT_EQ(queued->status().status, "cancelled");
   std::vector<spec::Issue> issues;
   auto late = m.prepare(pendulum(), ".", "pend", issues);
