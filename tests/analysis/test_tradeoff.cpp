@@ -73,9 +73,12 @@ TEST(Tradeoff, AgainstAnAnalyticReferenceTheOrdersShow) {
   EXPECT_TRUE(std::isnan(rep.reference_check));  // a given CSV: no self-check
   for (const auto& row : rep.rows) {
     EXPECT_EQ(row.status, "ok") << row.error;
-    EXPECT_GT(row.cpu_s, 0.0);
     EXPECT_LT(row.constraint_drift, 1e-6);
   }
+  // CPU time is the run's own (thread) time: four times the steps of the same integrator take
+  // more of it, whatever else the machine runs.
+  for (const char* integrator : {"generalized-alpha", "rk45"})
+    EXPECT_GT(find(rep, integrator, 2e-3).cpu_s, find(rep, integrator, 8e-3).cpu_s) << integrator;
   // Generalized-alpha is second order: halving the step quarters the error (2.5 .. 6 allows
   // for the reference's and the interpolation's share).
   const double g8 = find(rep, "generalized-alpha", 8e-3).error_rel;
@@ -114,7 +117,9 @@ TEST(Tradeoff, DefaultReferenceIsRefinedAndExtrapolated) {
   EXPECT_LE(rep.reference_check, 1e-3 / 20);
   EXPECT_LT(find(rep, "rk45", 1e-3).error_rel, 1e-5);
   EXPECT_GT(find(rep, "hht", 2e-3).error_rel, find(rep, "rk45", 2e-3).error_rel);
-  EXPECT_GT(rep.reference_cpu_s, 0.0);
+  // The reference ran at a quarter of the smallest step or less (and twice, to check itself):
+  // more CPU time than the row at that smallest step.
+  EXPECT_GT(rep.reference_cpu_s, find(rep, "hht", 1e-3).cpu_s);
 }
 
 TEST(Tradeoff, FormulationsAreSwitchedPerBody) {
