@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "bodies/registry.h"
 #include "io/model_io.h"
 #include "io/modes_file_io.h"
 #include "model/modes_data.h"
@@ -14,11 +15,19 @@ std::string directoryOf(const std::string& path) {
   return slash == 0 ? "/" : path.substr(0, slash);
 }
 
+namespace {
+// True when the body's formulation reads a modes file (its descriptor lists the key).
+bool readsModesFile(const spec::Body& b) {
+  const FormulationDescriptor* f = formulationOf(b);
+  return f && f->reads(b.type, "modes_file");
+}
+}  // namespace
+
 std::vector<spec::Issue> loadReferencedFiles(spec::Model& model, const std::string& base_dir) {
   std::vector<spec::Issue> issues;
   for (spec::Body& b : model.bodies) {
     spec::Formulation& f = b.formulation;
-    if (f.type != "modal" || f.modes_file.empty() || f.modes_data) continue;
+    if (f.modes_file.empty() || f.modes_data || !readsModesFile(b)) continue;
     const std::string where = b.path + ".formulation.modes_file";
     const std::string file =
         f.modes_file.front() == '/' ? f.modes_file : base_dir + "/" + f.modes_file;

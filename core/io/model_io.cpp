@@ -148,7 +148,7 @@ void keepModesData(const spec::Model& from, spec::Model& to) {
   for (spec::Body& b : to.bodies) {
     for (const spec::Body& old : from.bodies) {
       if (old.name == b.name && old.formulation.modes_file == b.formulation.modes_file &&
-          b.formulation.type == "modal")
+          old.formulation.type == b.formulation.type)
         b.formulation.modes_data = old.formulation.modes_data;
     }
   }
