@@ -26,9 +26,11 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
+// Bytes that are not UTF-8 (quoted from a client's bad input in an error message) are
+// written as U+FFFD: the answer stays well-formed JSON instead of throwing.
 void reply(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 void error(httplib::Response& res, int status, const std::string& message) {

@@ -111,13 +111,13 @@ struct StreamServer::Impl {
 
   void sendText(Hdl h, const json& j) {
     websocketpp::lib::error_code ec;
-    ws.send(h, j.dump(), websocketpp::frame::opcode::text, ec);
+    ws.send(h, j.dump(-1, ' ', false, json::error_handler_t::replace), websocketpp::frame::opcode::text, ec);
   }
 
   bool refuse(WsServer::connection_ptr con, websocketpp::http::status_code::value code,
               const std::string& why) {
     con->set_status(code);
-    con->set_body(json{{"error", why}}.dump());
+    con->set_body(json{{"error", why}}.dump(-1, ' ', false, json::error_handler_t::replace));
     con->replace_header("Content-Type", "application/json");
     return false;
   }

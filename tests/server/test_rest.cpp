@@ -9,6 +9,7 @@
 #include <httplib.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -74,6 +75,18 @@ TEST(Rest, AnInvalidModelIsRefusedWithEveryErrorAndTheFileIsKept) {
   r = c.Put("/api/models/m", "{oops", "application/json");
   EXPECT_EQ(r->status, 400);
   EXPECT_EQ(s.file("m.json"), kPendulum);
+  // Not UTF-8 (a string with a bad byte, and a body of bad bytes): a 400 whose error is
+  // well-formed JSON (the bad bytes replaced), not a 500; nothing written.
+  for (const std::string& body : {std::string("{\"name\": \"a\xff\xfe\"}"), std::string("\xc3\x28\xff")}) {
+    r = c.Put("/api/models/m", body, "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << r->body;
+    EXPECT_NO_THROW(json::parse(r->body)) << r->body;
+    EXPECT_EQ(s.file("m.json"), kPendulum);
+  }
+  r = c.Put("/api/models/fresh", "{\"name\": \"\xff\"}", "application/json");
+  EXPECT_EQ(r->status, 400);
+  EXPECT_FALSE(std::filesystem::exists(s.dir + "/models/fresh.json"));
 }
 
 TEST(Rest, BadNamesUnknownEndpointsAndHugeBodiesGetAClearError) {
