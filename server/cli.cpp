@@ -34,7 +34,7 @@ struct Loaded {
 
 // Reads, parses, overrides and compiles MODEL; prints every problem as "FILE: path: message".
 bool load(const std::string& file, const std::vector<std::pair<std::string, std::string>>& sets,
-          Loaded& out) {
+          Loaded& out, const SizeLimits& limits = {}) {
   std::vector<spec::Issue> issues;
   std::string text;
   try {
@@ -43,7 +43,7 @@ bool load(const std::string& file, const std::vector<std::pair<std::string, std:
     issues.push_back({"", e.what()});
   }
   if (issues.empty()) {
-    LoadedModel loaded = loadModel(text, io::directoryOf(file), sets);
+    LoadedModel loaded = loadModel(text, io::directoryOf(file), sets, Compile::Yes, limits);
     issues = std::move(loaded.issues);
     out.model = std::move(loaded.spec);
     out.sim = std::move(loaded.sim);
@@ -91,10 +91,25 @@ std::pair<std::string, std::string> setOption(const std::string& kv) {
   return {kv.substr(0, eq), kv.substr(eq + 1)};
 }
 
+// A number > 0 given to `option`; a usage error otherwise.
+double positiveNumber(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(v > 0)) throw UsageError(option + " needs a number > 0");
+  return v;
+}
+
 int run(const std::vector<std::string>& args) {
   std::string file, out;
   bool quiet = false;
   std::vector<std::pair<std::string, std::string>> sets;
+  SizeLimits limits;  // the default; --max-model-gb accepts larger models
+  limits.raise_with = "run --max-model-gb";
   auto value = [&](size_t& i) { return optionValue(args, i); };
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -105,6 +120,7 @@ int run(const std::vector<std::string>& args) {
     else if (a == "--step") sets.emplace_back("solver.step", value(i));
     else if (a == "--rtol") sets.emplace_back("solver.rtol", value(i));
     else if (a == "--set") sets.push_back(setOption(value(i)));
+    else if (a == "--max-model-gb") limits.max_bytes = 1e9 * positiveNumber(a, value(i));
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option " + a);
     else if (file.empty()) file = a;
     else throw UsageError("unexpected argument " + a);
@@ -112,7 +128,7 @@ int run(const std::vector<std::string>& args) {
   if (file.empty()) throw UsageError("missing MODEL.json");
 
   Loaded m;
-  if (!load(file, sets, m)) return 2;
+  if (!load(file, sets, m, limits)) return 2;
 
   // Output: the file named by --out, else standard output.
   std::ofstream fout;
@@ -218,6 +234,7 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--workers") o.runs.workers = std::stoi(v);
       else if (a == "--max-queued") o.runs.max_queued = std::stoul(v);
       else if (a == "--max-clients") o.max_stream_clients = std::stoul(v);
+      else if (a == "--max-model-gb") o.max_model_bytes = 1e9 * std::stod(v);
       else throw UsageError("unknown option " + a);
     } catch (const std::logic_error&) {
       throw UsageError("bad value '" + v + "' for " + a);

@@ -1,6 +1,6 @@
 // flexmbd: the command line (interfaces.md section 2).
 //   flexmbd run MODEL.json [--out FILE.csv] [--set PATH=VALUE]... [--t-end T]
-//               [--integrator NAME] [--step H] [--rtol R] [--quiet]
+//               [--integrator NAME] [--step H] [--rtol R] [--max-model-gb G] [--quiet]
 //   flexmbd check MODEL.json
 //   flexmbd modes MODEL.json BODY
 //   flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H,...] [--formulation BODY=F,...]
@@ -20,7 +20,7 @@ namespace {
 void usage() {
   std::cerr << "usage:\n"
                "  flexmbd run MODEL.json [--out FILE.csv] [--set PATH=VALUE]... [--t-end T]\n"
-               "              [--integrator NAME] [--step H] [--rtol R] [--quiet]\n"
+               "              [--integrator NAME] [--step H] [--rtol R] [--max-model-gb G] [--quiet]\n"
                "  flexmbd check MODEL.json\n"
                "  flexmbd modes MODEL.json BODY\n"
                "  flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H1,H2|none] [--rtols R1,R2]\n"
@@ -31,7 +31,7 @@ void usage() {
                "                   [--out TABLE.csv] [--json REPORT.json] [--svg PLOT.svg] [--quiet]\n"
                "  flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]\n"
                "                [--web DIR] [--default-model NAME] [--workers N] [--max-queued N]\n"
-               "                [--max-clients N]\n";
+               "                [--max-clients N] [--max-model-gb G]\n";
 }
 
 }  // namespace

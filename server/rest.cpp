@@ -38,8 +38,9 @@ void error(httplib::Response& res, int status, const std::string& message) {
 }
 
 // Every problem of a model text (parse, referenced files, compile), with its JSON path.
-std::vector<spec::Issue> validate(const std::string& text, const std::string& models_dir) {
-  return loadModel(text, models_dir).issues;
+std::vector<spec::Issue> validate(const std::string& text, const std::string& models_dir,
+                                  const SizeLimits& limits) {
+  return loadModel(text, models_dir, {}, Compile::Yes, limits).issues;
 }
 
 // {"name", "description", "bodies"} of a stored model; a file that is not JSON gets an
@@ -121,6 +122,8 @@ struct RestServer::Impl {
   TradeoffJobs tradeoffs;
   httplib::Server http;
   Impl(const ServerOptions& o, RunManager& r) : options(o), store(o.models), runs(r) {}
+  // The size check's limits: the server's, raised by its option.
+  SizeLimits sizeLimits() const { return {options.max_model_bytes, "serve --max-model-gb"}; }
   void routes();
   void runRoutes();
   void batchRoutes();
@@ -132,7 +135,7 @@ struct RestServer::Impl {
   // Loads (with its overrides) and compiles one run; issues when the model is invalid.
   std::shared_ptr<Run> prepare(const std::string& text, const std::string& name,
                                const io::Overrides& sets, std::vector<spec::Issue>& issues) {
-    return runs.prepare(loadModel(text, options.models, sets), name, issues);
+    return runs.prepare(loadModel(text, options.models, sets, Compile::Yes, sizeLimits()), name, issues);
   }
   bool enqueue(const std::vector<std::shared_ptr<Run>>& list, httplib::Response& res) {
     try {
@@ -201,7 +204,7 @@ void RestServer::Impl::routes() {
     std::string name;
     if (!modelName(req, res, name)) return;
     // Validated first: with any problem the stored file is left as it is.
-    const std::vector<spec::Issue> issues = validate(req.body, options.models);
+    const std::vector<spec::Issue> issues = validate(req.body, options.models, sizeLimits());
     if (!issues.empty()) {
       json errors = json::array();
       for (const auto& i : issues) errors.push_back({{"path", i.path}, {"message", i.message}});
@@ -376,7 +379,7 @@ void RestServer::Impl::batchRoutes() {
     }
     // The model read once; each run a variant of its spec (the cartesian product, the last
     // path varying fastest), compiled once; all valid or nothing queued.
-    const LoadedModel base = loadModel(text, options.models, sets, Compile::No);
+    const LoadedModel base = loadModel(text, options.models, sets, Compile::No, sizeLimits());
     std::vector<std::shared_ptr<Run>> list;
     json errors = json::array();
     const auto combinations = cartesianProduct(axes);
@@ -390,7 +393,7 @@ void RestServer::Impl::batchRoutes() {
       std::vector<spec::Issue> issues = base.issues;
       std::shared_ptr<Run> run;
       if (issues.empty())
-        run = runs.prepare(loadVariant(base.spec, options.models, run_sets), name, issues);
+        run = runs.prepare(loadVariant(base.spec, options.models, run_sets, Compile::Yes, sizeLimits()), name, issues);
       for (const auto& i : issues)
         errors.push_back({{"run", k}, {"path", i.path}, {"message", i.message}});
       if (run) list.push_back(run);
@@ -484,7 +487,7 @@ void RestServer::Impl::tradeoffRoutes() {
     std::shared_ptr<PreparedTradeoff> prepared;
     if (io::readTradeoffPlan(req.body, plan, issues)) {
       plan.sets = sets;  // the request's "set", applied to every run
-      const LoadedModel model = loadModel(text, options.models, {}, Compile::No);
+      const LoadedModel model = loadModel(text, options.models, {}, Compile::No, sizeLimits());
       issues = model.issues;
       if (model.ok()) prepared = prepareTradeoff(model.spec, options.models, plan, issues);
     }

@@ -21,6 +21,7 @@ struct ServerOptions {
   std::string web = "web";
   std::string default_model;   // the model the page opens first ("" = none)
   size_t max_body = 8 << 20;   // bytes
+  double max_model_bytes = 4e9;  // memory a model may need (analysis/model_size.h)
   RunLimits runs;
   std::size_t max_stream_clients = 64;
 };

@@ -77,6 +77,19 @@ struct CountKey {
 // linear-modes body's elastic deflection, or nothing (a large-deflection formulation).
 enum class DeflectionCheck { None, RigidBending, LinearModes };
 
+// What a body will need, from its spec alone, before anything is built (the size check of
+// analysis/model_size.h): its coordinates, its blocks' nonzeros in the KKT matrix, the
+// coordinates a joint's point on it depends on, and the bytes it holds or needs while built
+// (element data, an FE model and its modes). About, not exact.
+struct SizeEstimate {
+  double coordinates = 7;
+  double nonzeros = 49;
+  double marker_coordinates = 7;
+  double bytes = 0;
+  std::string key;   // the formulation key that makes it large ("elements"), "" if none
+  std::string what;  // that key's value in words ("100000000 elements")
+};
+
 struct FormulationDescriptor {
   std::string name;  // the value of "formulation": {"type": ...}
   std::vector<FormulationUse> uses;
@@ -92,6 +105,8 @@ struct FormulationDescriptor {
   DeflectionCheck deflection_check = DeflectionCheck::None;
   // LinearModes: the largest elastic displacement (m) of the body at its coordinates q.
   double (*elastic_deflection)(const Body& body, const CRefVec& q) = nullptr;
+  // The body's size from its spec; null: a rigid body's (7 coordinates).
+  SizeEstimate (*size)(const spec::Body& b) = nullptr;
   // Warnings about the spec before a run (keys it cannot honour); may be null.
   void (*warnings)(const spec::Body& b, std::vector<std::string>& out) = nullptr;
 

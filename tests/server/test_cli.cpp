@@ -109,6 +109,22 @@ TEST(Cli, SetOverridesAndBadPaths) {
   EXPECT_NE(r.err.find("solver.stepp"), std::string::npos) << r.err;
 }
 
+TEST(Cli, AModelAboveTheSizeLimitExitsTwoUnlessTheLimitIsRaised) {
+  // 100000000 cable elements: refused at the key, before anything is built (issue 15).
+  Result r = runCli("run " + kModels + "/seed-flexible-cantilever.json "
+                    "--set bodies.beam.formulation.elements=100000000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bodies.beam.formulation.elements: 100000000 elements need about"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("run --max-model-gb"), std::string::npos) << r.err;
+  // A limit below the seed model's own size refuses it; the default lets it run.
+  r = runCli("run " + kModels + "/seed-flexible-cantilever.json --t-end 0.001 --quiet --max-model-gb 1e-6");
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = runCli("run " + kModels + "/seed-flexible-cantilever.json --t-end 0.001 --quiet");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(runCli("run " + kModels + "/pendulum.json --max-model-gb lots").code, 1);
+}
+
 TEST(Cli, InvalidModelsExitTwoListEveryProblemAndWriteNothing) {
   const std::string model = writeTemp("bad.json", R"J({"bodies": [
       {"name": "ball", "type": "rigid", "mass": -1, "inertia": [1, 1, 1], "colour": "red"}],

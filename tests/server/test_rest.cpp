@@ -89,6 +89,37 @@ TEST(Rest, AnInvalidModelIsRefusedWithEveryErrorAndTheFileIsKept) {
   EXPECT_FALSE(std::filesystem::exists(s.dir + "/models/fresh.json"));
 }
 
+TEST(Rest, AModelTooLargeForTheServerIsRefusedBeforeItIsBuilt) {
+  // Issue 15's case: the seed cantilever with 100000000 ANCF elements (about 1.6 TB) answers
+  // 400 at the key that makes it large, and the file is not written; so does a run of it.
+  LiveServer s;
+  httplib::Client c("127.0.0.1", s.port);
+  std::string text;
+  {
+    std::ifstream in(std::string(FLEXMBD_MODELS_DIR) + "/seed-flexible-cantilever.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const std::string small = "\"elements\": 3";
+  ASSERT_NE(text.find(small), std::string::npos);
+  std::string huge = text;
+  huge.replace(huge.find(small), small.size(), "\"elements\": 100000000");
+  auto r = c.Put("/api/models/huge", huge, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+  const json errors = json::parse(r->body)["errors"];
+  ASSERT_EQ(errors.size(), 1u) << r->body;
+  EXPECT_EQ(errors[0]["path"], "bodies.beam.formulation.elements");
+  EXPECT_NE(errors[0]["message"].get<std::string>().find("serve --max-model-gb"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(s.dir + "/models/huge.json"));
+  ASSERT_EQ(c.Put("/api/models/cantilever", text, "application/json")->status, 201);
+  r = c.Post("/api/runs", json{{"model", "cantilever"}, {"set", {{"bodies.beam.formulation.elements", 100000000}}}}.dump(),
+             "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+}
+
 TEST(Rest, BadNamesUnknownEndpointsAndHugeBodiesGetAClearError) {
   ServerOptions o;
   o.max_body = 1000;

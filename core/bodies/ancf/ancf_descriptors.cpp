@@ -1,6 +1,7 @@
 #include "bodies/ancf/ancf_descriptors.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "bodies/ancf/ancf_beam.h"
 #include "bodies/ancf/ancf_cable.h"
@@ -112,9 +113,35 @@ Drawing drawPlate(const spec::Body& b, const Body& body) {
   return d;
 }
 
+// Bytes per element of element size k (coordinates): its dense block in the Data, the
+// pattern's map of it, the KKT values and indices in the model and the data, and the
+// factorization's fill (about three times the matrix).
+double elementBytes(double k) { return k * k * (8 + 4 + 2 * 12 + 3 * 12) + 64 * k; }
+
+template <int PerNode, int PerElement>
+SizeEstimate ancfSize(const spec::Body& b) {
+  SizeEstimate s;
+  const bool plate = b.type == spec::BodyType::Plate;
+  const double nu = plate ? b.formulation.elements_uv[0] : b.formulation.elements;
+  const double nv = plate ? b.formulation.elements_uv[1] : 0;
+  const double elements = plate ? nu * nv : nu, nodes = plate ? (nu + 1) * (nv + 1) : nu + 1;
+  s.coordinates = PerNode * nodes;
+  s.nonzeros = PerElement * PerElement * elements;
+  s.marker_coordinates = PerElement;
+  s.bytes = elementBytes(PerElement) * elements + 8.0 * 100 * s.coordinates;
+  s.key = "elements";
+  std::ostringstream w;
+  w.precision(12);
+  if (plate) w << nu << " x " << nv << " elements";
+  else w << nu << " elements";
+  s.what = w.str();
+  return s;
+}
+
 FormulationDescriptor ancf(const std::string& name, spec::BodyType type,
                            decltype(FormulationDescriptor::make) make,
-                           decltype(FormulationDescriptor::draw) draw) {
+                           decltype(FormulationDescriptor::draw) draw,
+                           decltype(FormulationDescriptor::size) size) {
   FormulationDescriptor f;
   f.name = name;
   f.uses = {{type, {"elements"}}};
@@ -124,6 +151,7 @@ FormulationDescriptor ancf(const std::string& name, spec::BodyType type,
     f.count = {"elements", 1, &spec::Formulation::elements, nullptr};
   f.make = make;
   f.draw = draw;
+  f.size = size;
   f.drawing = type == spec::BodyType::Plate ? "adini-surface" : "hermite-curve";
   return f;
 }
@@ -132,19 +160,19 @@ FormulationDescriptor ancf(const std::string& name, spec::BodyType type,
 
 const FormulationDescriptor& ancfCableFormulation() {
   static const FormulationDescriptor d =
-      ancf("ancf-cable", spec::BodyType::Beam, makeCable, drawCable);
+      ancf("ancf-cable", spec::BodyType::Beam, makeCable, drawCable, ancfSize<6, 12>);
   return d;
 }
 
 const FormulationDescriptor& ancfBeamFormulation() {
   static const FormulationDescriptor d =
-      ancf("ancf-beam", spec::BodyType::Beam, makeBeam, drawBeam);
+      ancf("ancf-beam", spec::BodyType::Beam, makeBeam, drawBeam, ancfSize<12, 24>);
   return d;
 }
 
 const FormulationDescriptor& ancfPlateFormulation() {
   static const FormulationDescriptor d =
-      ancf("ancf-plate", spec::BodyType::Plate, makePlate, drawPlate);
+      ancf("ancf-plate", spec::BodyType::Plate, makePlate, drawPlate, ancfSize<12, 48>);
   return d;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "bodies/modal/beam_modes.h"
@@ -193,6 +194,39 @@ double elasticDeflection(const Body& body, const CRefVec& q) {
   return d;
 }
 
+// Coordinates 7 + modes (Craig-Bampton's constraint modes are not counted); the FE model
+// the modes are computed on: its sparse K and M with a factorization (about 3x their fill),
+// the Lanczos basis, the mode shapes, and the mass points (Gauss points) that keep Phi and Psi.
+SizeEstimate modalSize(const spec::Body& b) {
+  const spec::Formulation& f = b.formulation;
+  const bool plate = b.type == spec::BodyType::Plate;
+  const double elements = plate ? double(f.fe_elements_uv[0]) * f.fe_elements_uv[1] : f.fe_elements;
+  const double nodes = plate ? (f.fe_elements_uv[0] + 1.0) * (f.fe_elements_uv[1] + 1.0) : f.fe_elements + 1.0;
+  const double dofs = 6 * nodes, modes = f.modes;
+  const double band = plate ? 54 : 12;  // nonzeros per FE row
+  const double mass_points = (plate ? 16 : 4) * elements;
+  SizeEstimate s;
+  s.coordinates = 7 + modes;
+  s.nonzeros = s.coordinates * s.coordinates;
+  s.marker_coordinates = s.coordinates;
+  const double fe = dofs * band * 12 * 2 * 3 + dofs * 8 * (2 * modes + 20) +
+                    mass_points * (48 * modes + 100);
+  const double own = s.nonzeros * 60 + 8 * 100 * s.coordinates;
+  s.bytes = (f.modes_file.empty() ? fe : 0) + own;
+  std::ostringstream w;
+  w.precision(12);
+  if (!f.modes_file.empty() || own > fe) {
+    s.key = "modes";
+    w << modes << " modes";
+  } else {
+    s.key = "fe_elements";
+    if (plate) w << f.fe_elements_uv[0] << " x " << f.fe_elements_uv[1] << " FE elements";
+    else w << elements << " FE elements";
+  }
+  s.what = w.str();
+  return s;
+}
+
 // Geometric stiffening is built for beams only.
 void warnings(const spec::Body& b, std::vector<std::string>& out) {
   if (b.formulation.geometric_stiffening && b.type == spec::BodyType::Plate)
@@ -217,6 +251,7 @@ const FormulationDescriptor& modalFormulation() {
     f.deflection_check = DeflectionCheck::LinearModes;
     f.elastic_deflection = elasticDeflection;
     f.warnings = warnings;
+    f.size = modalSize;
     return f;
   }();
   return d;
