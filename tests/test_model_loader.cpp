@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
+#include "io/model_files.h"
 #include "io/model_io.h"
 #include "io/model_writer.h"
 
@@ -27,6 +31,21 @@ TEST(ModelLoader, ProblemsStopAtTheFirstStepWithTheirPaths) {
   m = loadModel(modesFileModel(), "/nonexistent");
   ASSERT_FALSE(m.ok());
   EXPECT_NE(m.issues[0].path.find(".formulation.modes_file"), std::string::npos) << m.issues[0].path;
+}
+
+TEST(ModelLoader, AModesFileAboveTheLimitIsNotRead) {
+  // A sparse file one byte over the limit (no disk used): refused by its size, at the key.
+  const std::string dir = ::testing::TempDir() + "/big_modes";
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir + "/big.json") << "{"; }
+  std::filesystem::resize_file(dir + "/big.json", io::kMaxModesFileBytes + 1);
+  LoadedModel m = loadModel(modesFileModel(), dir, {{"bodies.rod.formulation.modes_file", "\"big.json\""}},
+                            Compile::No);
+  ASSERT_EQ(m.issues.size(), 1u);
+  EXPECT_EQ(m.issues[0].path, "bodies.rod.formulation.modes_file");
+  EXPECT_NE(m.issues[0].message.find("modes files of at most 256 MB are read"), std::string::npos)
+      << m.issues[0].message;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ModelLoader, LoadsOverridesAndCompiles) {

@@ -1,5 +1,6 @@
 #include "io/model_files.h"
 
+#include <filesystem>
 #include <memory>
 
 #include "bodies/registry.h"
@@ -31,6 +32,13 @@ std::vector<spec::Issue> loadReferencedFiles(spec::Model& model, const std::stri
     const std::string where = b.path + ".formulation.modes_file";
     const std::string file =
         f.modes_file.front() == '/' ? f.modes_file : base_dir + "/" + f.modes_file;
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(file, ec);
+    if (!ec && bytes > kMaxModesFileBytes) {
+      issues.push_back({where, f.modes_file + ": " + std::to_string(bytes) + " bytes; modes files of at most " +
+                                   std::to_string(kMaxModesFileBytes >> 20) + " MB are read"});
+      continue;
+    }
     std::string text;
     try {
       text = readFile(file);

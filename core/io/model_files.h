@@ -2,6 +2,7 @@
 // (`formulation.modes_file`, docs/modes-file.md).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,9 @@ namespace flexmbd::io {
 // formulation's modes_data (bodies that hold their data already are skipped). Returns every problem, each with the body's path and the file's
 // own path inside it ("bodies.rod.formulation.modes_file: rod.json: nodes[3].mass: ...").
 // Does not throw.
+// Largest modes file read (bytes): larger ones are refused before they are read.
+constexpr std::uintmax_t kMaxModesFileBytes = 256ull << 20;
+
 std::vector<spec::Issue> loadReferencedFiles(spec::Model& model, const std::string& base_dir);
 
 // The directory part of a file path ("." when it has none).

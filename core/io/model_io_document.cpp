@@ -150,11 +150,40 @@ std::string syntaxMessage(const std::string& text, std::size_t position, const s
          ": " + reason;
 }
 
+// Deepest nesting of objects and arrays accepted (models, modes files and plans need fewer
+// than ten); deeper documents are refused before they are parsed.
+constexpr int kMaxDepth = 64;
+
+// The byte offset where `text` nests deeper than kMaxDepth (strings skipped), or npos.
+std::size_t tooDeep(const std::string& text) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxDepth) return i;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 bool parseDocument(const std::string& text, Json& doc, Issues& issues) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     issues.push_back({"", "empty model file"});
+    return false;
+  }
+  if (const std::size_t at = tooDeep(text); at != std::string::npos) {
+    issues.push_back({"", "nested deeper than " + std::to_string(kMaxDepth) +
+                              " objects and arrays (at byte " + std::to_string(at) + ")"});
     return false;
   }
   const MarkedText marked = markOverflows(text);

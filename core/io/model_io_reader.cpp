@@ -184,6 +184,12 @@ std::optional<spec::Expr> readExpression(const Json& v, const std::string& path,
     addIssue(issues, path, "must not be empty");
     return std::nullopt;
   }
+  if (text.size() > kMaxExpressionLength) {
+    addIssue(issues, path, "an expression of " + std::to_string(text.size()) +
+                               " characters; at most " + std::to_string(kMaxExpressionLength) +
+                               " are accepted");
+    return std::nullopt;
+  }
   const std::string problem = Expression::check(text);
   if (!problem.empty()) {
     addIssue(issues, path, "invalid expression of t: " + problem);

@@ -70,6 +70,9 @@ std::optional<std::vector<double>> readNumbers(const Json& v, const std::string&
 std::optional<spec::Vec3> readVec3(const Json& v, const std::string& path, bool nonzero,
                                    Issues& issues);
 // A number (kept as its shortest exact text) or a string expression of t.
+// Longest expression of t accepted (characters); longer ones are refused before muParser
+// compiles them.
+constexpr std::size_t kMaxExpressionLength = 1000;
 std::optional<spec::Expr> readExpression(const Json& v, const std::string& path, Issues& issues);
 // One of `choices`, or an alias of one (stored as the choice it stands for).
 std::optional<std::string> readChoice(const Json& v, const std::string& path,

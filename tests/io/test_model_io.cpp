@@ -343,6 +343,28 @@ TEST(ModelIo, TopLevelTypes) {
   EXPECT_TRUE(onlyIssue(R"({ "solver": [] })", "solver", "must be an object"));
 }
 
+TEST(ModelIo, DeepNestingAndLongExpressionsAreRefusedBeforeTheyAreBuilt) {
+  // 64 levels are accepted (a model needs fewer than ten); 65 are refused, at the byte where
+  // the 65th opens, before the parser builds them. Brackets inside strings do not count.
+  const auto nested = [](int levels) {
+    return "{\"description\": \"[[[[{{{{\", \"x\": " + std::string(levels - 1, '[') +
+           std::string(levels - 1, ']') + "}";
+  };
+  EXPECT_TRUE(onlyIssue(nested(64), "x", "unknown key"));
+  EXPECT_TRUE(onlyIssue(nested(65), "", "nested deeper than 64"));
+  EXPECT_TRUE(onlyIssue(std::string(100000, '[') + std::string(100000, ']'), "",
+                        "nested deeper than 64 objects and arrays (at byte 64)"));
+  // An expression of t: 1000 characters are accepted, 1001 are not (muParser never sees it).
+  const auto force = [](const std::string& value) {
+    return R"({"bodies": [{"name": "b", "type": "rigid", "mass": 1, "inertia": [1, 1, 1]}],
+      "forces": [{"name": "f", "type": "point_force", "at": {"body": "b"}, "direction": [0, 0, 1], "value": ")" +
+           value + R"("}]})";
+  };
+  const std::string ok = std::string(996, ' ') + "2*t";
+  EXPECT_TRUE(parse(force(" " + ok)).empty()) << listIssues(parse(force(" " + ok)));
+  EXPECT_TRUE(onlyIssue(force("  " + ok), "forces.f.value", "at most 1000"));
+}
+
 TEST(ModelIo, NonFiniteNumbers) {
   EXPECT_TRUE(onlyIssue(R"({ "gravity": [0, 0, -1e999] })", "gravity[2]", "must be finite"));
   EXPECT_TRUE(onlyIssue(R"({ "solver": { "step": 1e999 } })", "solver.step", "must be finite"));
