@@ -10,6 +10,7 @@
 
 #include "io/csv.h"
 #include "io/tradeoff_plan_io.h"
+#include "support/pendulum.h"
 #include "model_loader.h"
 
 namespace flexmbd {
@@ -22,20 +23,6 @@ spec::Model spec(const std::string& text) {
   return m.spec;
 }
 
-// A compound pendulum: 1 kg ball 1 m from a revolute pivot (axis y) at the origin, released
-// at rest THETA0 from the downward vertical.
-std::string pendulum(double theta0, double t_end) {
-  return R"J({"name": "small-pendulum", "gravity": [0, 0, -9.81],
-  "bodies": [{"name": "ball", "type": "rigid", "mass": 1, "inertia": [0.001, 0.001, 0.001],
-              "position": [)J" + io::formatNumber(std::sin(theta0)) + ", 0, " +
-         io::formatNumber(-std::cos(theta0)) + R"J(]}],
-  "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-              "a": {"body": "ball", "point": [)J" + io::formatNumber(-std::sin(theta0)) +
-         ", 0, " + io::formatNumber(std::cos(theta0)) + R"J(]}, "b": {"body": "ground"}}],
-  "sensors": [{"name": "ball", "type": "position", "at": {"body": "ball"}}],
-  "solver": {"t_end": )J" + io::formatNumber(t_end) +
-         R"J(, "integrator": "hht", "step": 1e-3, "output_step": 0.01}})J";
-}
 
 // The analytic motion of that pendulum (Lindstedt-Poincare to third order in the amplitude e):
 // theta = e cos(w t) - e^3/192 (cos 3wt - cos wt), w = w0 (1 - e^2/16), w0^2 = m g l / I_pivot,
@@ -67,7 +54,7 @@ TEST(Tradeoff, AgainstAnAnalyticReferenceTheOrdersShow) {
   plan.reference_csv = analyticCsv(0.05, 2.0, 0.005);
   TradeoffReport rep;
   std::vector<spec::Issue> issues;
-  ASSERT_TRUE(runTradeoff(spec(pendulum(0.05, 2.0)), ".", plan, rep, issues)) << issues.front().message;
+  ASSERT_TRUE(runTradeoff(spec(test::tradeoffPendulum(0.05, 2.0)), ".", plan, rep, issues)) << issues.front().message;
   ASSERT_EQ(rep.rows.size(), 6u);
   EXPECT_EQ(rep.sensors, std::vector<std::string>{"ball"});
   EXPECT_TRUE(std::isnan(rep.reference_check));  // a given CSV: no self-check
@@ -111,7 +98,7 @@ TEST(Tradeoff, DefaultReferenceIsRefinedAndExtrapolated) {
   plan.tolerance = 1e-3;
   TradeoffReport rep;
   std::vector<spec::Issue> issues;
-  ASSERT_TRUE(runTradeoff(spec(pendulum(1.0, 1.0)), ".", plan, rep, issues));
+  ASSERT_TRUE(runTradeoff(spec(test::tradeoffPendulum(1.0, 1.0)), ".", plan, rep, issues));
   EXPECT_NE(rep.reference.find("generalized-alpha"), std::string::npos) << rep.reference;
   EXPECT_NE(rep.reference.find("Richardson"), std::string::npos) << rep.reference;
   EXPECT_LE(rep.reference_check, 1e-3 / 20);
@@ -189,7 +176,7 @@ TEST(Tradeoff, BadPlansRunNothingAndNameThePath) {
   plan.formulations = {{"nobody", {io::formulationChoice("rigid")}}};
   TradeoffReport rep;
   std::vector<spec::Issue> issues;
-  EXPECT_FALSE(runTradeoff(spec(pendulum(0.1, 0.1)), ".", plan, rep, issues));
+  EXPECT_FALSE(runTradeoff(spec(test::tradeoffPendulum(0.1, 0.1)), ".", plan, rep, issues));
   ASSERT_FALSE(issues.empty());
   EXPECT_EQ(issues[0].path, "plan.integrators[0]");
   EXPECT_TRUE(rep.rows.empty());
@@ -201,7 +188,7 @@ TEST(Tradeoff, BadPlansRunNothingAndNameThePath) {
   plan.reference_step = 1e-3;
   issues.clear();
   // The sensor is checked against the reference: the reference runs, the rows then fail.
-  ASSERT_TRUE(runTradeoff(spec(pendulum(0.1, 0.05)), ".", plan, rep, issues));
+  ASSERT_TRUE(runTradeoff(spec(test::tradeoffPendulum(0.1, 0.05)), ".", plan, rep, issues));
   EXPECT_EQ(rep.rows.at(0).status, "failed");
   EXPECT_NE(rep.rows[0].error.find("sensor 'nothing'"), std::string::npos) << rep.rows[0].error;
 

@@ -12,25 +12,12 @@
 #include <sstream>
 
 #include "io/csv.h"
+#include "support/pendulum.h"
 #include "tradeoff.h"
 
 namespace flexmbd::server {
 namespace {
 
-// A compound pendulum: 1 kg ball 1 m from a revolute pivot (axis y) at the origin, released
-// at rest THETA0 from the downward vertical.
-std::string pendulum(double theta0, double t_end) {
-  return R"J({"name": "small-pendulum", "gravity": [0, 0, -9.81],
-  "bodies": [{"name": "ball", "type": "rigid", "mass": 1, "inertia": [0.001, 0.001, 0.001],
-              "position": [)J" + io::formatNumber(std::sin(theta0)) + ", 0, " +
-         io::formatNumber(-std::cos(theta0)) + R"J(]}],
-  "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
-              "a": {"body": "ball", "point": [)J" + io::formatNumber(-std::sin(theta0)) +
-         ", 0, " + io::formatNumber(std::cos(theta0)) + R"J(]}, "b": {"body": "ground"}}],
-  "sensors": [{"name": "ball", "type": "position", "at": {"body": "ball"}}],
-  "solver": {"t_end": )J" + io::formatNumber(t_end) +
-         R"J(, "integrator": "hht", "step": 1e-3, "output_step": 0.01}})J";
-}
 
 // A report of three rows over one switched body, one of them failed (built by hand).
 TradeoffReport stripReport() {
@@ -89,7 +76,7 @@ int runCli(const std::string& args, std::string& err) {
 TEST(TradeoffCli, WritesTableReportAndPlot) {
   const std::string model = tempPath("tradeoff_pendulum.json"), csv = tempPath("t.csv"),
                     svg = tempPath("t.svg"), json = tempPath("t.json");
-  std::ofstream(model) << pendulum(0.3, 0.5);
+  std::ofstream(model) << test::tradeoffPendulum(0.3, 0.5);
   std::string err;
   ASSERT_EQ(runCli(model + " --integrators hht,rk45 --steps 4e-3,2e-3 --tolerance 1e-2 --out " +
                        csv + " --svg " + svg + " --json " + json,

@@ -64,6 +64,39 @@ inline std::string readModel(const std::string& name) {
 
 namespace flexmbd::test {
 
+// Checks the assembled K = d(M a + Phi_q^T lambda - Q)/dq, C = -dQ/dv and Phi_q (and its
+// transpose) of kkt() against central differences of the residual and of Phi at (t, q, v),
+// with a and lambda given; returns Phi_q by differences. Reference: the residual functions
+// themselves.
+inline Eigen::MatrixXd checkDaeJacobians(Dae& dae, double t, const Eigen::VectorXd& q,
+                                         const Eigen::VectorXd& v, const Eigen::VectorXd& a,
+                                         const Eigen::VectorXd& lambda, double tolerance = 1e-6) {
+  using VecX = Eigen::VectorXd;
+  using MatX = Eigen::MatrixXd;
+  const int n = dae.numCoordinates(), m = dae.numConstraints();
+  auto residual = [&](const VecX& qq, const VecX& vv) {
+    VecX Ma(n), CL(n);
+    dae.evaluate(t, qq, vv);
+    dae.massTimes(a, Ma);
+    dae.constraintForces(lambda, CL);
+    return VecX(Ma + CL - dae.Q());
+  };
+  const MatX K_fd = fdJacobian([&](const VecX& x) { return residual(x, v); }, q);
+  const MatX C_fd = fdJacobian([&](const VecX& x) { return residual(q, x); }, v);
+  const MatX Phiq_fd =
+      fdJacobian([&](const VecX& x) { dae.evaluate(t, x, v); return VecX(dae.phi()); }, q);
+
+  dae.evaluate(t, q, v);
+  dae.assembleKkt(a, lambda, {0.0, 1.0, 0.0, 1.0});
+  const MatX kkt = MatX(dae.kkt());
+  EXPECT_LT(relError(kkt.topLeftCorner(n, n), K_fd), tolerance) << "K";
+  EXPECT_LT(relError(kkt.bottomLeftCorner(m, n), Phiq_fd), tolerance) << "Phi_q";
+  EXPECT_LT(relError(kkt.topRightCorner(n, m), Phiq_fd.transpose()), tolerance) << "Phi_q^T";
+  dae.assembleKkt(a, lambda, {0.0, 0.0, 1.0, 1.0});
+  EXPECT_LT(relError(MatX(dae.kkt()).topLeftCorner(n, n), C_fd), tolerance) << "C";
+  return Phiq_fd;
+}
+
 // Checks Phi_q, Phi_t, gamma, K = d(M a + Phi_q^T lambda - Q)/dq and C = -dQ/dv of the
 // assembled system against central finite differences, at a random state off the constraint
 // manifold (seed 7), with random a and lambda. Reference: the residual functions themselves.
@@ -78,27 +111,7 @@ inline void checkSystemJacobians(SystemDae& sys, double perturbation = 0.05) {
   const VecX lambda = VecX::NullaryExpr(m, [&] { return 10 * u(rng); });
   const double t = 0.37;
 
-  // Residual r(q, v) = M(q) a + Phi_q(q)^T lambda - Q(t, q, v).
-  auto residual = [&](const VecX& qq, const VecX& vv) {
-    VecX Ma(n), CL(n);
-    sys.evaluate(t, qq, vv);
-    sys.massTimes(a, Ma);
-    sys.constraintForces(lambda, CL);
-    return VecX(Ma + CL - sys.Q());
-  };
-  const MatX K_fd = fdJacobian([&](const VecX& x) { return residual(x, v); }, q);
-  const MatX C_fd = fdJacobian([&](const VecX& x) { return residual(q, x); }, v);
-  const MatX Phiq_fd = fdJacobian(
-      [&](const VecX& x) { sys.evaluate(t, x, v); return VecX(sys.phi()); }, q);
-
-  sys.evaluate(t, q, v);
-  sys.assembleKkt(a, lambda, {0.0, 1.0, 0.0, 1.0});
-  const MatX kkt = MatX(sys.kkt());
-  EXPECT_LT(relError(kkt.topLeftCorner(n, n), K_fd), 1e-6) << "K";
-  EXPECT_LT(relError(kkt.bottomLeftCorner(m, n), Phiq_fd), 1e-6) << "Phi_q";
-  EXPECT_LT(relError(kkt.topRightCorner(n, m), Phiq_fd.transpose()), 1e-6) << "Phi_q^T";
-  sys.assembleKkt(a, lambda, {0.0, 0.0, 1.0, 1.0});
-  EXPECT_LT(relError(MatX(sys.kkt()).topLeftCorner(n, n), C_fd), 1e-6) << "C";
+  const MatX Phiq_fd = checkDaeJacobians(sys, t, q, v, a, lambda);
   sys.assembleKkt(a, lambda, {1.0, 0.0, 0.0, 1.0});
   const MatX M = MatX(sys.kkt()).topLeftCorner(n, n);
   EXPECT_LT(relError(M, M.transpose()), 1e-14) << "M symmetric";

@@ -1,9 +1,11 @@
-// The large-amplitude pendulum the integrator tests share.
+// The pendulums the integrator and trade-off tests share.
 #pragma once
 
 #include <cmath>
 #include <cstdio>
 #include <string>
+
+#include "io/csv.h"
 
 namespace flexmbd::test {
 
@@ -26,6 +28,22 @@ inline std::string largePendulum(double theta0, const std::string& solver) {
                 "b": {"body": "ground"}}],
     "sensors": [{"name": "p", "type": "position", "at": {"body": "ball"}, "component": "x"}],
     "solver": )" + solver + "}";
+}
+
+// The trade-off tests' compound pendulum: 1 kg ball 1 m from a revolute pivot (axis y) at the
+// origin, released at rest THETA0 from the downward vertical; sensor "ball" (x, y, z), hht at
+// 1 ms, output every 10 ms.
+inline std::string tradeoffPendulum(double theta0, double t_end) {
+  return R"J({"name": "small-pendulum", "gravity": [0, 0, -9.81],
+  "bodies": [{"name": "ball", "type": "rigid", "mass": 1, "inertia": [0.001, 0.001, 0.001],
+              "position": [)J" + io::formatNumber(std::sin(theta0)) + ", 0, " +
+         io::formatNumber(-std::cos(theta0)) + R"J(]}],
+  "joints": [{"name": "pivot", "type": "revolute", "axis": [0, 1, 0],
+              "a": {"body": "ball", "point": [)J" + io::formatNumber(-std::sin(theta0)) +
+         ", 0, " + io::formatNumber(std::cos(theta0)) + R"J(]}, "b": {"body": "ground"}}],
+  "sensors": [{"name": "ball", "type": "position", "at": {"body": "ball"}}],
+  "solver": {"t_end": )J" + io::formatNumber(t_end) +
+         R"J(, "integrator": "hht", "step": 1e-3, "output_step": 0.01}})J";
 }
 
 }  // namespace flexmbd::test
