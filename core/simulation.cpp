@@ -44,6 +44,20 @@ std::string at(double t) {
   return s.str();
 }
 
+// A run stopped from outside: cancelled (by its client or a server stopping) or over a limit
+// (failed, with the limit and the time as its error).
+void stopped(RunResult& r, StopReason reason, const std::string& why, double t) {
+  if (reason == StopReason::cancelled) {
+    r.status = "cancelled";
+  } else if (reason == StopReason::shutdown) {
+    r.status = "cancelled";
+    r.error = at(t) + why;
+  } else {
+    r.status = "failed";
+    r.error = at(t) + why;
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<Simulation> Simulation::create(const spec::Model& model,
@@ -103,10 +117,11 @@ std::string Simulation::divergence(double energy) const {
 }
 
 RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& progress,
-                          const std::atomic<bool>* cancel) {
+                          const std::atomic<bool>* cancel, const StopLimits& limits) {
   const double cpu0 = threadCpuSeconds();
+  StopScope stop(cancel, limits);
   RunResult r = model_.solver.analysis == "static" ? runStatic(onRow)
-                                                   : runDynamic(onRow, progress, cancel);
+                                                   : runDynamic(onRow, progress, stop);
   r.cpu_s = threadCpuSeconds() - cpu0;
   return r;
 }
@@ -132,6 +147,8 @@ RunResult Simulation::runStatic(const RowCallback& onRow) {
     });
     r.stats.newton_iterations = rep.iterations;
     r.stats.factorizations = rep.factorizations;
+  } catch (const Stopped& e) {
+    stopped(r, e.reason, e.what(), r.t);
   } catch (const std::exception& e) {
     r.status = "failed";
     r.error = std::string("static analysis: ") + e.what();
@@ -171,7 +188,7 @@ void Simulation::checkStep(const IntegratorTraits& traits, double h, RunResult& 
 }
 
 RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallback& progress,
-                                 const std::atomic<bool>* cancel) {
+                                 StopScope& stop) {
   RunResult r;
   const spec::Solver& so = model_.solver;
   IntegratorOptions io;
@@ -218,6 +235,9 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
       r.warnings.push_back("redundant constraint equations turned off: " + ic.removed_rows);
     if (!adaptive) checkStep(integrator->traits(), h, r);
     integrator->initialize(*system_, state_);
+  } catch (const Stopped& e) {
+    stopped(r, e.reason, e.what(), 0.0);
+    return r;
   } catch (const std::exception& e) {
     r.status = "failed";
     r.error = at(0.0) + e.what();
@@ -235,8 +255,8 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
   check.sample(state_);
 
   for (long k = 1; k <= steps; ++k) {
-    if (cancel && cancel->load()) {
-      r.status = "cancelled";
+    if (const StopReason why = stop.check(); why != StopReason::none) {
+      stopped(r, why, stop.describe(why), state_.t);
       break;
     }
     try {
@@ -244,6 +264,9 @@ RunResult Simulation::runDynamic(const RowCallback& onRow, const ProgressCallbac
     } catch (const StepFailure& e) {
       r.status = "failed";
       r.error = at(state_.t) + e.what();
+      break;
+    } catch (const Stopped& e) {  // between two sub-steps of an adaptive step
+      stopped(r, e.reason, e.what(), state_.t);
       break;
     }
     // t from the step count in extended precision: no accumulated round-off in t.

@@ -18,6 +18,7 @@
 #include "model/spec.h"
 #include "sensors/sensors.h"
 #include "state/state.h"
+#include "util/stop.h"
 
 namespace flexmbd {
 
@@ -61,16 +62,19 @@ class Simulation {
   const State& state() const { return state_; }
 
   // Runs the analysis. Dynamic: onRow gets the first row at t0 and one per output step;
-  // progress is called about every 1000 steps; cancel is polled every step. Static: one row
-  // per load step, t = the load factor.
+  // progress is called about every 1000 steps. Static: one row per load step, t = the load
+  // factor. `cancel` and `limits` (util/stop.h) are checked every step, every sub-step of an
+  // adaptive step and every Newton iteration of the initial conditions and of a static solve:
+  // a cancelled run ends "cancelled", a run over a limit ends "failed" with the limit as its
+  // error; the rows given to onRow so far stand.
   RunResult run(const RowCallback& onRow, const ProgressCallback& progress = {},
-                const std::atomic<bool>* cancel = nullptr);
+                const std::atomic<bool>* cancel = nullptr, const StopLimits& limits = {});
 
  private:
   Simulation() = default;
   RunResult runStatic(const RowCallback& onRow);
   RunResult runDynamic(const RowCallback& onRow, const ProgressCallback& progress,
-                       const std::atomic<bool>* cancel);
+                       StopScope& stop);
   // Warns when the fixed step h is too large for the stiffest mode at the initial state.
   void checkStep(const IntegratorTraits& traits, double h, RunResult& r);
   // Reason the state looks diverged, or "" (non-finite, constraint drift, energy blow-up).

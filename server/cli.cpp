@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -22,6 +24,7 @@
 #include "rest.h"
 #include "simulation.h"
 #include "stream.h"
+#include "util/stop.h"
 
 namespace flexmbd::cli {
 
@@ -214,8 +217,21 @@ int modes(const std::vector<std::string>& args) {
 }
 
 namespace {
-std::atomic<bool> g_stop{false};
+
+std::atomic<bool> g_stop{false};     // a signal asked the server to stop
+std::atomic<bool> g_stopped{false};  // it has stopped (serve is returning)
 void onSignal(int) { g_stop = true; }
+
+double nonNegative(const std::string& option, double v) {
+  if (!(v >= 0) || !std::isfinite(v)) throw UsageError(option + " takes seconds >= 0 (0: no limit)");
+  return v;
+}
+
+// How long a stop may take before the process exits anyway: a request deep in a computation
+// that cannot be interrupted (a factorization) must not keep a stopping server alive. What a
+// run had written stays (a results folder lists it as interrupted after a restart).
+constexpr auto kStopDeadline = std::chrono::milliseconds(1500);
+
 }  // namespace
 
 int serve(const std::vector<std::string>& args) {
@@ -235,6 +251,8 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--max-queued") o.runs.max_queued = std::stoul(v);
       else if (a == "--max-clients") o.max_stream_clients = std::stoul(v);
       else if (a == "--max-model-gb") o.max_model_bytes = 1e9 * std::stod(v);
+      else if (a == "--max-run-seconds") o.runs.max_run_wall_s = nonNegative(a, std::stod(v));
+      else if (a == "--max-run-cpu-seconds") o.runs.max_run_cpu_s = nonNegative(a, std::stod(v));
       else throw UsageError("unknown option " + a);
     } catch (const std::logic_error&) {
       throw UsageError("bad value '" + v + "' for " + a);
@@ -290,7 +308,18 @@ int serve(const std::vector<std::string>& args) {
   std::signal(SIGTERM, onSignal);
   std::thread ws_thread([&] { stream.serve(); });
   std::thread watcher([&] {
-    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Every compile, mode computation and solve of every request and run sees the stop at
+    // its next check (util/stop.h); a deadline covers the rest.
+    requestShutdown();
+    std::thread([] {
+      const auto until = std::chrono::steady_clock::now() + kStopDeadline;
+      while (!g_stopped && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (g_stopped) return;
+      std::cerr << "flexmbd serve: a request did not stop in time; exiting" << std::endl;
+      std::_Exit(0);
+    }).detach();
     runs.shutdown();
     stream.stop();
     rest.stop();
@@ -299,6 +328,7 @@ int serve(const std::vector<std::string>& args) {
   g_stop = true;
   watcher.join();
   ws_thread.join();
+  g_stopped = true;
   return 0;
 }
 

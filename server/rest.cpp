@@ -172,13 +172,17 @@ void RestServer::Impl::routes() {
   });
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "internal error";
+    int status = 500;
     try {
       if (ep) std::rethrow_exception(ep);
+    } catch (const Stopped& e) {  // util/stop.h: a compile or solve stopped by the shutdown
+      status = 503;
+      what = e.what();
     } catch (const std::exception& e) {
       what = e.what();
     } catch (...) {
     }
-    error(res, 500, what);
+    error(res, status, what);
   });
   http.Get("/api/config", [this](const httplib::Request&, httplib::Response& res) {
     reply(res, 200, json{{"ws_port", options.ws_port},

@@ -114,7 +114,7 @@ JobStatus Run::execute(const std::atomic<bool>& cancel) {
   };
   RunResult r;
   try {
-    r = sim->run(onRow, progress, &cancel);
+    r = sim->run(onRow, progress, &cancel, StopLimits{max_wall_s_, max_cpu_s_});
   } catch (const std::exception& e) {  // a bug, not a model problem: the run fails with it
     r.status = "failed";
     r.error = std::string("internal error: ") + e.what();
@@ -181,6 +181,8 @@ std::shared_ptr<Run> RunManager::prepare(LoadedModel loaded, const std::string& 
   run->live_ = live;
   run->output_step_ = so.output_step.value_or(so.step);
   run->max_frame_bytes_ = limits_.max_frame_bytes;
+  run->max_wall_s_ = limits_.max_run_wall_s;
+  run->max_cpu_s_ = limits_.max_run_cpu_s;
   run->columns_ = sim->columns();
   run->scene_ = sceneMessage(*sim, run->id(), run->model_);
   run->st_.id = run->id();

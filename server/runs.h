@@ -33,6 +33,10 @@ struct RunLimits {
   std::size_t max_result_values = 8 << 20; // sensor values (t included) per run: refused above
   std::size_t max_frame_bytes = 64 << 20;  // recorded frames per run: later frames live only
   std::size_t max_kept_bytes = std::size_t(1) << 30;  // results + frames of finished runs kept
+  // Per run, s (0 = none): a run over either ends `failed` with the limit as its error, its
+  // rows kept. Counted from the run's start on its worker (CPU: that worker thread's time).
+  double max_run_wall_s = 3600.0;
+  double max_run_cpu_s = 3600.0;
 };
 
 // A refused submission: the queue is full (429, retry later) or the server is stopping (503).
@@ -99,6 +103,7 @@ class Run final : public Job {
   bool live_ = false;
   double output_step_ = 0.0;
   std::size_t max_frame_bytes_ = 0;
+  double max_wall_s_ = 0.0, max_cpu_s_ = 0.0;  // RunLimits::max_run_wall_s, max_run_cpu_s
   std::unique_ptr<Simulation> sim_;  // released when the run ends
   std::atomic<std::uint64_t> version_{0};
 

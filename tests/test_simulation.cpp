@@ -63,6 +63,64 @@ TEST(Simulation, CancelStopsTheRun) {
   EXPECT_LT(r.t, 1.0);
 }
 
+TEST(Simulation, ACancelledRunTakesNoFurtherStep) {
+  // Cancelled from the row callback at t = 0.1 s (fixed step 1e-3, a row every 1e-2): the
+  // flag is checked before every step, so the run ends at that row's time.
+  std::string json = test::readModel("pendulum.json");
+  ASSERT_TRUE(io::applyOverrides(json, {{"solver.t_end", "1"}, {"solver.step", "1e-3"},
+                                        {"solver.output_step", "1e-2"}})
+                  .empty());
+  auto sim = test::build(json);
+  std::atomic<bool> cancel{false};
+  double t_cancel = -1;
+  const RunResult r = sim->run([&](double t, const std::vector<double>&) {
+    if (t >= 0.1 - 1e-12 && t_cancel < 0) {
+      t_cancel = t;
+      cancel = true;
+    }
+  }, {}, &cancel);
+  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_DOUBLE_EQ(r.t, t_cancel);
+}
+
+// A pendulum integrated by rk45 to a tight tolerance, one output step over a long span: one
+// outer step of many sub-steps, far more work than `limit` allows.
+std::string longAdaptiveRun() {
+  std::string json = test::readModel("pendulum.json");
+  EXPECT_TRUE(io::applyOverrides(json, {{"solver.integrator", "\"rk45\""},
+                                        {"solver.rtol", "1e-11"}, {"solver.t_end", "1e4"},
+                                        {"solver.output_step", "1e4"}})
+                  .empty());
+  return json;
+}
+
+TEST(Simulation, ACpuLimitEndsTheRunFailedWithinAnAdaptiveStepRowsKept) {
+  auto sim = test::build(longAdaptiveRun());
+  std::atomic<bool> cancel{false};
+  int rows = 0;
+  const RunResult r = sim->run([&](double, const std::vector<double>&) { ++rows; }, {}, &cancel,
+                               StopLimits{0.0, 0.05});
+  EXPECT_EQ(r.status, "failed");
+  EXPECT_NE(r.error.find("CPU-time limit of 0.05 s"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("at t = "), std::string::npos) << r.error;
+  // Stopped between two sub-steps of the one outer step: past t = 0, short of its end.
+  EXPECT_GT(r.t, 0.0);
+  EXPECT_LT(r.t, 1e4);
+  EXPECT_EQ(rows, 1);  // the row at t = 0 stands
+  EXPECT_GE(r.cpu_s, 0.05 - 1e-3);
+}
+
+TEST(Simulation, CancelReachesAStaticSolve) {
+  // A static analysis polls the flag at every Newton iteration: set before it starts, the
+  // analysis ends cancelled with no load step done.
+  auto sim = test::build(test::readModel("static-cantilever.json"));
+  std::atomic<bool> cancel{true};
+  int rows = 0;
+  const RunResult r = sim->run([&](double, const std::vector<double>&) { ++rows; }, {}, &cancel);
+  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_EQ(rows, 0);
+}
+
 TEST(Simulation, OutputStepAndStepAreHonoured) {
   std::string json = test::readModel("pendulum.json");
   ASSERT_TRUE(io::applyOverrides(json, {{"solver.t_end", "0.5"}, {"solver.step", "1e-3"},

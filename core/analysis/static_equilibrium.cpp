@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "linalg/kkt_solver.h"
+#include "util/stop.h"
 
 namespace flexmbd {
 
@@ -58,6 +59,7 @@ struct Newton {
     double mu = 0.0, last = std::numeric_limits<double>::infinity();
     const int limit = 10 * o.max_iterations;
     for (int it = 0; it < limit; ++it) {
+      checkStop();
       ++report.iterations;
       sys.evaluate(s.t, s.q, s.v);
       sys.constraintForces(s.lambda, R);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "integrators/integrator.h"
+#include "util/stop.h"
 
 namespace flexmbd {
 
@@ -58,6 +59,7 @@ void AccelerationSolver::project(Dae& dae, double t, Eigen::VectorXd& q, Eigen::
   bool factored = reuse_factorization;
   double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < iterations; ++it) {
+    checkStop();
     evaluate(dae, t, q, v);
     const double res = m == 0 ? 0.0 : dae.phi().lpNorm<Eigen::Infinity>();
     if (res <= tol) break;

@@ -1,4 +1,5 @@
 #include "integrators/step_control.h"
+#include "util/stop.h"
 
 #include <algorithm>
 #include <cmath>
@@ -61,6 +62,7 @@ void AdaptiveStepper::advance(SubStepper& m, Dae& dae, State& s, double h,
   long k = 1, done = 0;
   bool plan = true;
   for (;;) {
+    checkStop();  // a cancelled run stops between two sub-steps
     if (plan) {
       t_plan = s.t;
       const double rest = t_end - s.t;

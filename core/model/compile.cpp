@@ -6,6 +6,7 @@
 #include "bodies/registry.h"
 #include "constraints/joints.h"
 #include "math/euler.h"
+#include "util/stop.h"
 
 namespace flexmbd {
 
@@ -218,13 +219,17 @@ std::shared_ptr<const Model> compileSystem(const spec::Model& model,
   Builder s;
   s.bodies.push_back(std::make_unique<Ground>());
   const size_t before = errors.size();
-  for (const auto& b : model.bodies)
+  for (const auto& b : model.bodies) {
+    checkStop();
     if (auto body = makeBody(b, contextOf(model, b), errors)) s.bodies.push_back(std::move(body));
+  }
   if (errors.size() > before) return nullptr;
   // Joints and forces: bad expressions and points are reported, all of them.
   for (const auto& j : model.joints) {
     try {
       addJoint(s, model, j);
+    } catch (const Stopped&) {
+      throw;
     } catch (const std::exception& e) {
       errors.push_back({j.path, e.what()});
     }
@@ -232,6 +237,8 @@ std::shared_ptr<const Model> compileSystem(const spec::Model& model,
   for (const auto& f : model.forces) {
     try {
       addForce(s, model, f);
+    } catch (const Stopped&) {
+      throw;
     } catch (const std::exception& e) {
       errors.push_back({f.path, e.what()});
     }

@@ -9,8 +9,10 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "io/csv.h"
 #include "support/fixture.h"
@@ -203,26 +205,52 @@ TEST(Cli, ModesPrintsTheKeptFrequencies) {
   EXPECT_EQ(runCli("modes " + kModels + "/seed-modal-beam.json nobody").code, 2);
 }
 
+// A real `flexmbd serve` on ephemeral ports, started in the background: its pid, its HTTP
+// port and what it printed.
+struct Served {
+  std::string pid, text;
+  int port = -1;
+};
+
+Served startServe(const std::string& models, const std::string& tag) {
+  const std::string out = tempPath(tag + "_out.txt"), pidfile = tempPath(tag + ".pid");
+  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 --models " + models + " >" + out +
+               " 2>&1 & echo $! >" + pidfile)
+                  .c_str());
+  Served s;
+  for (int i = 0; i < 100 && s.text.find("http://") == std::string::npos; ++i) {
+    usleep(50000);
+    s.text = slurp(out);
+  }
+  s.pid = slurp(pidfile);
+  while (!s.pid.empty() && s.pid.back() == '\n') s.pid.pop_back();
+  const auto at = s.text.find("http://127.0.0.1:");
+  if (at != std::string::npos) s.port = std::stoi(s.text.substr(at + 17));
+  return s;
+}
+
+// Gone, or a zombie waiting for a reaper (containers may have none as PID 1).
+bool alive(const std::string& pid) {
+  return std::system(("ps -o stat= -p " + pid + " | grep -qv Z").c_str()) == 0;
+}
+
+// Sends SIGTERM and waits up to `seconds` for the process to end; whether it did.
+bool stopsWithin(const std::string& pid, double seconds) {
+  EXPECT_EQ(std::system(("kill -TERM " + pid).c_str()), 0);
+  for (int i = 0; i < seconds / 0.05 && alive(pid); ++i) usleep(50000);
+  return !alive(pid);
+}
+
 TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
   // A real `flexmbd serve` on an ephemeral port: the URL on standard output, the models API
   // answering, and a clean exit 0 on SIGTERM.
-  const std::string out = tempPath("serve_out.txt"), pidfile = tempPath("serve.pid");
-  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 --models " + kModels + " >" + out +
-               " 2>&1 & echo $! >" + pidfile)
-                  .c_str());
-  std::string text;
-  for (int i = 0; i < 100 && text.find("http://") == std::string::npos; ++i) {
-    usleep(50000);
-    text = slurp(out);
-  }
-  const auto at = text.find("http://127.0.0.1:");
-  ASSERT_NE(at, std::string::npos) << text;
-  const int port = std::stoi(text.substr(at + 17));
-  httplib::Client client("127.0.0.1", port);
+  const Served s = startServe(kModels, "serve");
+  ASSERT_GT(s.port, 0) << s.text;
+  httplib::Client client("127.0.0.1", s.port);
   const auto r = client.Get("/api/models");
   ASSERT_TRUE(r);
   EXPECT_NE(r->body.find("seed-modal-beam"), std::string::npos);
-  EXPECT_NE(text.find("default model: seed-modal-beam"), std::string::npos) << text;
+  EXPECT_NE(s.text.find("default model: seed-modal-beam"), std::string::npos) << s.text;
   // A long run is going when SIGTERM comes: it is cancelled, and the server still stops.
   const auto run = client.Post("/api/runs",
                                R"({"model": "pendulum", "set": {"solver.t_end": 1e5, "solver.output_step": 1}})",
@@ -236,15 +264,31 @@ TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
     running = st && st->body.find("\"status\":\"running\"") != std::string::npos;
   }
   EXPECT_TRUE(running);
-  std::string pid = slurp(pidfile);
-  while (!pid.empty() && pid.back() == '\n') pid.pop_back();
-  EXPECT_EQ(std::system(("kill -TERM " + pid).c_str()), 0);
-  // Gone, or a zombie waiting for a reaper (containers may have none as PID 1).
-  const auto alive = [&] {
-    return std::system(("ps -o stat= -p " + pid + " | grep -qv Z").c_str()) == 0;
-  };
-  for (int i = 0; i < 40 && alive(); ++i) usleep(50000);
-  EXPECT_FALSE(alive()) << "still running";
+  EXPECT_TRUE(stopsWithin(s.pid, 2.0)) << "still running";
+}
+
+TEST(Cli, ServeStopsWithinTwoSecondsOfSigtermWhileARequestIsValidatingAHugeModel) {
+  // The seed's modal beam from 100000 FE elements: validating it (the FE model, its modes)
+  // takes minutes and about 1.5 GB. SIGTERM comes while a PUT is validating it: the server
+  // stops within 2 s (the issue's bound) and writes nothing.
+  const std::string models = tempPath("sigterm_models");
+  std::filesystem::create_directories(models);
+  const Served s = startServe(models, "sigterm");
+  ASSERT_GT(s.port, 0) << s.text;
+  std::string big = slurp(kModels + "/seed-modal-beam.json");
+  const auto at = big.find("\"fe_elements\": 20");
+  ASSERT_NE(at, std::string::npos);
+  big.replace(at, 18, "\"fe_elements\": 100000");
+  std::thread put([&] {
+    httplib::Client client("127.0.0.1", s.port);
+    client.set_read_timeout(30, 0);
+    client.Put("/api/models/big", big, "application/json");  // no answer is expected
+  });
+  usleep(500000);  // the request is being validated
+  EXPECT_TRUE(stopsWithin(s.pid, 2.0)) << "still running 2 s after SIGTERM";
+  put.join();
+  EXPECT_FALSE(std::filesystem::exists(models + "/big.json"));
+  if (alive(s.pid)) std::system(("kill -KILL " + s.pid).c_str());
 }
 
 }  // namespace

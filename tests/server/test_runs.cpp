@@ -109,5 +109,32 @@ TEST(Runs, ShutdownCancelsRunningAndQueuedRunsAndRefusesNewOnes) {
   }
 }
 
+TEST(Runs, ARunOverItsCpuOrWallClockLimitEndsFailedWithTheReasonAndKeepsItsRows) {
+  // 1e4 s of pendulum at h = 1 ms is seconds of CPU; the limits stop it within a step of
+  // reaching them (util/stop.h), with the time it had reached.
+  for (const bool cpu : {true, false}) {
+    RunLimits limits;
+    limits.workers = 1;
+    (cpu ? limits.max_run_cpu_s : limits.max_run_wall_s) = 0.1;
+    RunManager m(limits);
+    const auto r = start(m, pendulum(1e4, 0.1));
+    waitEnd(*r);
+    const RunStatus st = r->status();
+    EXPECT_EQ(st.status, "failed");
+    EXPECT_NE(st.error.find(cpu ? "CPU-time limit of 0.1 s" : "wall-clock limit of 0.1 s"),
+              std::string::npos)
+        << st.error;
+    EXPECT_GE(st.rows, 2u);
+    EXPECT_LT(st.t, 1e4);
+    std::vector<std::string> columns;
+    std::vector<double> rows;
+    r->results(columns, rows);
+    // The last row is the last output step before it stopped.
+    const double last = rows[rows.size() - columns.size() - 1];
+    EXPECT_LE(last, st.t);
+    EXPECT_GT(last, st.t - 0.1 - 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace flexmbd::server

@@ -14,6 +14,7 @@
 #include "bodies/ancf/hermite.h"
 #include "bodies/modal/eigen_modes.h"
 #include "math/gauss_legendre.h"
+#include "util/stop.h"
 
 namespace flexmbd {
 namespace {
@@ -326,6 +327,7 @@ std::vector<MassPoint> massPoints(const BeamFeModel& fe, const BeamModalInput& i
   pts.reserve(4 * ne);
   const Eigen::Matrix3d J = sectionInertia(in);
   for (int e = 0; e < ne; ++e) {
+    if (e % 1024 == 0) checkStop();
     const double Le = fe.x[e + 1] - fe.x[e];
     for (int g = 0; g < 4; ++g) {
       MassPoint mp;
@@ -397,6 +399,7 @@ BeamFeModel beamFeModel(const BeamModalInput& in) {
   mt.reserve(144 * (nn - 1));
   Mat12 Ke, Me;
   for (int e = 0; e + 1 < nn; ++e) {
+    if (e % 1024 == 0) checkStop();
     elementMatrices(in, fe.x[e + 1] - fe.x[e], Ke, Me);
     for (int j = 0; j < 12; ++j)
       for (int i = 0; i < 12; ++i) {

@@ -1,4 +1,5 @@
 #include "bodies/modal/eigen_modes.h"
+#include "util/stop.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,7 @@ class DeflatedShiftInvert {
   Eigen::Index cols() const { return solver_.rows(); }
   void set_shift(double) {}
   void perform_op(const double* x_in, double* y_out) const {
+    checkStop();  // once per Lanczos iteration: a stopping server does not wait for the modes
     Eigen::Map<const VectorXd> x(x_in, rows());
     Eigen::Map<VectorXd> y(y_out, rows());
     y = solver_.solve(x);

@@ -14,6 +14,7 @@
 #include "bodies/spec_geometry.h"
 #include "math/euler.h"
 #include "model/modes_data.h"
+#include "util/stop.h"
 
 namespace flexmbd {
 
@@ -106,6 +107,8 @@ bool modalBasis(const spec::Body& b, const BodyContext& context, ModalBodyData& 
       }
       d.basis = plateModes(plateModalInput(b, context));
     }
+  } catch (const Stopped&) {
+    throw;
   } catch (const std::exception& e) {
     errors.push_back({b.path + ".formulation", e.what()});
     return false;

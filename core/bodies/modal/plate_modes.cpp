@@ -13,6 +13,7 @@
 #include "bodies/ancf/adini.h"
 #include "bodies/modal/eigen_modes.h"
 #include "math/gauss_legendre.h"
+#include "util/stop.h"
 
 namespace flexmbd {
 namespace {
@@ -150,13 +151,15 @@ ElementMatrices elementMatrices(const PlateModalInput& in, const Grid& g) {
 SpMat assemble(const Grid& g, const Mat24& Ke) {
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(static_cast<size_t>(g.nu) * g.nv * 24 * 24);
-  for (int j = 0; j < g.nv; ++j)
+  for (int j = 0; j < g.nv; ++j) {
+    checkStop();  // one row of elements at a time
     for (int i = 0; i < g.nu; ++i)
       for (int r = 0; r < 24; ++r)
         for (int c = 0; c < 24; ++c)
           if (Ke(r, c) != 0.0)
             t.emplace_back(6 * g.corner(i, j, r / 6) + r % 6, 6 * g.corner(i, j, c / 6) + c % 6,
                            Ke(r, c));
+  }
   SpMat A(g.dofs(), g.dofs());
   A.setFromTriplets(t.begin(), t.end());
   return A;
