@@ -18,6 +18,7 @@
 #include "io/model_files.h"
 #include "io/model_io.h"
 #include "model_loader.h"
+#include "access.h"
 #include "model_store.h"
 #include "rest.h"
 #include "simulation.h"
@@ -235,10 +236,23 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--max-queued") o.runs.max_queued = std::stoul(v);
       else if (a == "--max-clients") o.max_stream_clients = std::stoul(v);
       else if (a == "--max-model-gb") o.max_model_bytes = 1e9 * std::stod(v);
+      else if (a == "--token") o.token = v.empty() ? throw std::invalid_argument(a) : v;
+      else if (a == "--max-requests-per-client") o.max_requests_per_client = std::stoul(v);
       else throw UsageError("unknown option " + a);
     } catch (const std::logic_error&) {
       throw UsageError("bad value '" + v + "' for " + a);
     }
+  }
+  if (o.max_requests_per_client < 1 || o.max_requests_per_client > server::kMaxRequestsPerClientLimit)
+    throw UsageError("--max-requests-per-client needs 1 to " +
+                     std::to_string(server::kMaxRequestsPerClientLimit));
+  // Beyond loopback every request needs a token: the one given, else a new one.
+  const bool generated = o.token.empty() && !server::isLoopback(o.bind);
+  try {
+    if (generated) o.token = server::generateToken();
+  } catch (const std::exception& e) {
+    std::cerr << "flexmbd serve: " << e.what() << "\n";
+    return 3;
   }
   std::unique_ptr<server::ModelStore> store;
   try {
@@ -265,6 +279,7 @@ int serve(const std::vector<std::string>& args) {
   so.bind = o.bind;
   so.port = o.ws_port;
   so.max_clients = o.max_stream_clients;
+  so.token = o.token;
   // ?model=NAME: a run of the stored model, for viewing.
   server::StreamServer stream(so, runs, server::StreamServer::storedModels(*store, runs));
   const int ws_port = stream.bind();
@@ -284,6 +299,11 @@ int serve(const std::vector<std::string>& args) {
             << (o.default_model.empty() ? "none" : o.default_model) << ", models: " << o.models
             << ", stream: ws://" << o.bind << ":" << ws_port << "/stream, " << runs.workers()
             << " workers)" << std::endl;
+  if (generated)
+    std::cerr << "flexmbd serve: " << o.bind << " is not loopback: every request needs the access "
+              << "token; open " << server::pageUrl(o.bind, port, o.token) << std::endl;
+  else if (!o.token.empty())
+    std::cerr << "flexmbd serve: every request needs the access token given by --token" << std::endl;
   // SIGINT/SIGTERM stop the server from a watcher thread (not from the signal handler):
   // runs are cancelled, streams closed, then the HTTP server stops.
   std::signal(SIGINT, onSignal);

@@ -14,10 +14,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "access.h"
 #include "model_store.h"
 
 namespace flexmbd::server {
@@ -121,10 +123,14 @@ struct RestServer::Impl {
   RunManager& runs;
   TradeoffJobs tradeoffs;
   httplib::Server http;
-  Impl(const ServerOptions& o, RunManager& r) : options(o), store(o.models), runs(r) {}
+  std::shared_ptr<ClientLimiter> limiter;
+  Impl(const ServerOptions& o, RunManager& r)
+      : options(o), store(o.models), runs(r),
+        limiter(std::make_shared<ClientLimiter>(o.max_requests_per_client)) {}
   // The size check's limits: the server's, raised by its option.
   SizeLimits sizeLimits() const { return {options.max_model_bytes, "serve --max-model-gb"}; }
   void routes();
+  void access();
   void runRoutes();
   void batchRoutes();
   void tradeoffRoutes();
@@ -161,9 +167,11 @@ void RestServer::Impl::routes() {
   http.set_payload_max_length(options.max_body);
   // A browser keeps up to 6 idle keep-alive connections per host, and each holds one of
   // httplib's threads until it times out: with the default 8 threads a page's polls waited
-  // seconds behind them. More threads, and idle connections released after 2 s.
+  // seconds behind them. More threads, and idle connections released after 2 s. One client
+  // holds at most max_requests_per_client of them with requests (access.h: at most half).
   http.new_task_queue = [] { return new httplib::ThreadPool(32); };
   http.set_keep_alive_timeout(2);
+  access();
   runRoutes();
   batchRoutes();
   tradeoffRoutes();
@@ -230,6 +238,58 @@ void RestServer::Impl::routes() {
   http.Post(R"(/api/.*)", unknown);
   http.Delete(R"(/api/.*)", unknown);
   http.set_mount_point("/", options.web);
+}
+
+namespace {
+// The counted request of this thread: httplib handles a request on one thread, from the
+// pre-routing handler to the post-routing one (which it calls for every routed request,
+// errors and exceptions included). Should it ever not, the next request on the thread
+// releases the stale one.
+thread_local std::optional<ClientSlot> t_slot;
+}  // namespace
+
+// Before any route (and before the body is read): the token on /api/ (401), then the
+// client's requests in flight (429). Refused requests close their connection: their body is
+// never read.
+void RestServer::Impl::access() {
+  http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    t_slot.reset();
+    if (!options.token.empty() && req.path.rfind("/api/", 0) == 0) {
+      std::string given = bearerToken(req.get_header_value("Authorization"));
+      if (given.empty()) given = req.get_param_value("token");
+      if (!sameToken(given, options.token)) {
+        error(res, 401, "this server needs its access token: header 'Authorization: Bearer "
+                        "TOKEN' or ?token=TOKEN (printed by flexmbd serve at start)");
+        res.set_header("WWW-Authenticate", "Bearer");
+        res.set_header("Connection", "close");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    if (!limiter->acquire(req.remote_addr)) {
+      error(res, 429, "too many requests in flight from " + req.remote_addr + " (limit " +
+                          std::to_string(limiter->limit()) + "): retry later");
+      res.set_header("Retry-After", "1");
+      res.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    t_slot.emplace(limiter, req.remote_addr);
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  http.set_post_routing_handler([](const httplib::Request&, httplib::Response&) { t_slot.reset(); });
+  // httplib's own refusals come without a body (413, 414, a request it cannot parse, a
+  // missing static file): they get a JSON message too.
+  http.set_error_handler(httplib::Server::HandlerWithResponse(
+      [this](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        const int s = res.status;
+        error(res, s, s == 413   ? "the request body is larger than this server accepts (" +
+                                       std::to_string(options.max_body) + " bytes)"
+                      : s == 414 ? "the request line is too long"
+                      : s == 404 ? "not found"
+                      : s == 400 ? "bad request: not HTTP this server can read"
+                                 : "HTTP status " + std::to_string(s));
+        return httplib::Server::HandlerResponse::Handled;
+      }));
 }
 
 bool RestServer::Impl::modelText(const json& body, std::string& text, std::string& name,

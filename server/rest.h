@@ -24,6 +24,9 @@ struct ServerOptions {
   double max_model_bytes = 4e9;  // memory a model may need (analysis/model_size.h)
   RunLimits runs;
   std::size_t max_stream_clients = 64;
+  // Required on /api/ requests when not empty (access.h; `serve` sets one beyond loopback).
+  std::string token;
+  std::size_t max_requests_per_client = 8;  // in flight per client address; more get 429
 };
 
 class RestServer {

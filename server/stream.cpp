@@ -13,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "access.h"
 #include "model_store.h"
 
 namespace flexmbd::server {
@@ -129,6 +130,12 @@ struct StreamServer::Impl {
     using websocketpp::http::status_code::value;
     namespace sc = websocketpp::http::status_code;
     if (stopping) return refuse(con, sc::service_unavailable, "the server is shutting down");
+    if (!options.token.empty()) {
+      std::string given = bearerToken(con->get_request_header("Authorization"));
+      if (given.empty() && q.count("token")) given = q.at("token");
+      if (!sameToken(given, options.token))
+        return refuse(con, sc::unauthorized, "this server needs its access token: /stream?token=TOKEN&...");
+    }
     if (path != "/stream")
       return refuse(con, sc::not_found, "no such stream: " + path + " (use /stream?run=ID)");
     if (clients.size() >= options.max_clients)

@@ -25,6 +25,8 @@ struct StreamOptions {
   std::size_t max_clients = 64;           // more get 503 at the handshake
   std::size_t max_queue_bytes = 2 << 20;  // per client, queued and not yet written
   double tick_s = 0.004;                  // pump period
+  // Required at the upgrade when not empty: ?token=T or `Authorization: Bearer T` (else 401).
+  std::string token;
 };
 
 class StreamServer {

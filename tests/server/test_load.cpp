@@ -37,6 +37,7 @@ long rssKb() {
 TEST(Load, ManyRequestsAndSixteenStreamClientsLoseNothing) {
   ServerOptions o;
   o.runs.workers = 2;
+  o.max_requests_per_client = 16;  // 8 threads and the admin, all from 127.0.0.1
   LiveServer s(o);
   s.writeModel("pend", kPendulum);
   httplib::Client admin("127.0.0.1", s.port);

@@ -25,7 +25,18 @@ export const app = {
 
 export const $ = (id) => document.getElementById(id);
 
+// The server's access token, from the page's address (?token=, printed by `flexmbd serve`
+// beyond loopback); null when the server needs none.
+export const token = new URLSearchParams(location.search).get('token');
+
+// A URL with the token as a query parameter (for the WebSocket and <img> sources).
+export function withToken(url) {
+  if (!token) return url;
+  return url + (url.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(token);
+}
+
 export async function api(path, options = {}) {
+  if (token) options = { ...options, headers: { ...options.headers, Authorization: 'Bearer ' + token } };
   const r = await fetch(path, options);
   const text = await r.text();
   let body = null;

@@ -23,6 +23,9 @@ app.viewer = new Viewer($('view'));
 
 (async () => {
   const c = await api('/api/config');
+  if (c.status === 401) {
+    return setStatus('this server needs its access token: open the address that flexmbd serve printed (…/?token=…)', true);
+  }
   app.config = c.body;
   const schema = await api('/api/schema');
   app.formulations = schema.body?.formulations ?? [];

@@ -1,13 +1,13 @@
 // The run's stream (WebSocket, docs/streaming.md): the scene message builds the view, the
 // side panels and the plots; binary frames are kept for playback; playback commands go back.
-import { app, $, setStatus } from './app.js';
+import { app, $, setStatus, withToken } from './app.js';
 import { decodeFrame } from './shapes.js';
 import { buildLegend, buildModes, buildColumns } from './panels.js';
 import { addPlot, removePlot } from './plots.js';
 
 export function openStream() {
   const host = location.hostname || '127.0.0.1';
-  const ws = new WebSocket(`ws://${host}:${app.config.ws_port}/stream?run=${app.run}&speed=${app.speed}`);
+  const ws = new WebSocket(withToken(`ws://${host}:${app.config.ws_port}/stream?run=${app.run}&speed=${app.speed}`));
   ws.binaryType = 'arraybuffer';
   app.ws = ws;
   ws.onmessage = (ev) => {

@@ -1,6 +1,6 @@
 // The trade-off panel (POST /api/tradeoff, docs/tradeoff.md): the editor's model measured
 // over integrators, steps and formulations; progress, verdict, warnings and the plot.
-import { app, $, api } from './app.js';
+import { app, $, api, withToken } from './app.js';
 import { editorText } from './editor.js';
 import { isFinal } from './status.js';
 
@@ -75,7 +75,7 @@ async function pollTradeoff(id) {
   }
   const img = $('to-plot');
   img.onload = () => { app.tradeoff.plotLoaded = true; };
-  img.src = `/api/tradeoff/${id}/plot.svg`;
+  img.src = withToken(`/api/tradeoff/${id}/plot.svg`);
   img.hidden = false;
 }
 
