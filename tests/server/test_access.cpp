@@ -46,9 +46,11 @@ class RawClient {
   }
   ~RawClient() { ::close(fd_); }
   bool ok() const { return ok_; }
-  void send(const std::string& bytes) { EXPECT_EQ(::send(fd_, bytes.data(), bytes.size(), 0), (ssize_t)bytes.size()); }
-  // Everything the server sends until it closes the connection (requests say
-  // "Connection: close"), waiting at most 30 s.
+  void send(const std::string& bytes) {
+    EXPECT_EQ(::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL), (ssize_t)bytes.size());
+  }
+  // One response: its headers and the Content-Length bytes of its body (or what came until
+  // the server closed the connection), waiting at most 30 s.
   std::string response() {
     std::string out;
     char buf[4096];
@@ -57,6 +59,11 @@ class RawClient {
       const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
       if (n <= 0) break;
       out.append(buf, static_cast<std::size_t>(n));
+      const auto end = out.find("\r\n\r\n");
+      const auto length = out.find("Content-Length: ");
+      if (end != std::string::npos && length != std::string::npos && length < end &&
+          out.size() >= end + 4 + std::stoul(out.substr(length + 16)))
+        break;
     }
     return out;
   }

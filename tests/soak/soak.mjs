@@ -81,20 +81,30 @@ async function rest(kind, method, path, body, expect, { json = true } = {}) {
   return { status: r.status, body: parsed };
 }
 
-// A raw request on its own connection (for bytes fetch would not send): status and body.
+// A raw request on its own connection (for bytes fetch would not send): status and body, read
+// up to its Content-Length. (The write side stays open: httplib does not answer a client that
+// has half-closed its connection.)
 function raw(bytes) {
   return new Promise((res) => {
     const sock = net.connect(server.port, '127.0.0.1');
-    const chunks = [];
-    sock.setTimeout(60000, () => sock.destroy());
-    sock.on('data', (d) => chunks.push(d));
-    sock.on('error', () => {});
-    sock.on('close', () => {
-      const text = Buffer.concat(chunks).toString('latin1');
+    let data = Buffer.alloc(0);
+    const finish = () => {
+      sock.destroy();
+      const text = data.toString('latin1');
       const at = text.indexOf('\r\n\r\n');
       res({ status: Number(text.slice(9, 12)) || 0, body: at < 0 ? '' : text.slice(at + 4) });
+    };
+    sock.setTimeout(60000, finish);
+    sock.on('data', (d) => {
+      data = Buffer.concat([data, d]);
+      const text = data.toString('latin1');
+      const at = text.indexOf('\r\n\r\n');
+      const length = /content-length: (\d+)/i.exec(text.slice(0, at));
+      if (at >= 0 && length && data.length >= at + 4 + Number(length[1])) finish();
     });
-    sock.end(bytes);
+    sock.on('error', () => {});
+    sock.on('close', finish);
+    sock.write(bytes);
   });
 }
 
@@ -169,8 +179,9 @@ async function batcher(until) {
 // Hostile requests, one kind after another.
 async function hostile(until) {
   const kinds = [
-    () => hostileRaw('hostile: oversized', 'PUT /api/models/huge HTTP/1.1\r\nHost: x\r\nConnection: close\r\n' +
-      'Content-Type: application/json\r\nContent-Length: 900000000\r\n\r\n{"name":', [413]),
+    () => hostileRaw('hostile: oversized', Buffer.concat([Buffer.from('PUT /api/models/huge HTTP/1.1\r\n' +
+      'Host: x\r\nConnection: close\r\nContent-Type: application/json\r\nContent-Length: 9000000\r\n\r\n'),
+      Buffer.alloc(9000000, 32)]), [413]),
     () => rest('hostile: not UTF-8', 'PUT', '/api/models/soak-bad',
       Buffer.concat([Buffer.from('{"name": "'), Buffer.from([0xff, 0xfe, 0xc3]), Buffer.from('"}')]), [400]),
     () => rest('hostile: bad path', 'GET', '/api/models/..%2F..%2Fetc%2Fpasswd', null, [400, 404]),

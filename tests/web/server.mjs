@@ -1,5 +1,6 @@
 // A real `flexmbd serve` for the web tests: this checkout's build/flexmbd, a copy of models/
-// in a temporary folder, free ports, the URL read from its first line.
+// in a temporary folder, free ports, the URL read from its first line; `extra` are more
+// `serve` options (e.g. ['--token', T]).
 import { spawn } from 'node:child_process';
 import { cpSync, mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -10,11 +11,11 @@ export const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 // The server every web test runs: the checkout's own build, never another one.
 export const binary = join(root, 'build/flexmbd');
 
-export async function startServer() {
+export async function startServer(extra = []) {
   const models = mkdtempSync(join(tmpdir(), 'flexmbd-web-'));
   cpSync(join(root, 'models'), models, { recursive: true });
   const child = spawn(binary, ['serve', '--port', '0', '--ws-port', '0', '--models', models,
-                               '--web', join(root, 'web')], { stdio: ['ignore', 'pipe', 'pipe'] });
+                               '--web', join(root, 'web'), ...extra], { stdio: ['ignore', 'pipe', 'pipe'] });
   let out = '';
   const url = await new Promise((res, rej) => {
     const timer = setTimeout(() => rej(new Error('no URL from flexmbd serve: ' + out)), 20000);
