@@ -34,10 +34,12 @@ after(async () => {
   await server?.stop();
 });
 
+// Timeouts are generous: on a loaded 2-core machine Chromium takes tens of seconds to load the
+// 2 MB bundle.
 test('from the address with its token the page lists the models and streams the default run', async () => {
-  await page.goto(server.url + '?token=' + token);
+  await page.goto(server.url + '?token=' + token, { timeout: 120000 });
   await page.waitForFunction(() => window.flexmbd?.scene && window.flexmbd.frames.length > 5,
-                             null, { timeout: 60000, polling: 50 });
+                             null, { timeout: 120000, polling: 50 });
   const options = await page.$$eval('#model-select option', (os) => os.map((o) => o.value));
   assert.ok(options.includes('pendulum'));
   assert.equal(await page.evaluate(() => window.flexmbd.config.default_model), 'seed-modal-beam');
@@ -45,9 +47,9 @@ test('from the address with its token the page lists the models and streams the 
 });
 
 test('without the token the page says it needs one, and the API answers 401', async () => {
-  await page.goto(server.url);
+  await page.goto(server.url, { timeout: 120000 });
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('access token'),
-                             null, { timeout: 30000, polling: 50 });
+                             null, { timeout: 120000, polling: 50 });
   assert.equal((await fetch(server.url + 'api/models')).status, 401);
   assert.equal((await fetch(server.url + 'api/models?token=' + token)).status, 200);
   assert.equal((await fetch(server.url + 'api/models', { headers: { Authorization: 'Bearer ' + token } })).status, 200);
