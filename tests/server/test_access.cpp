@@ -14,8 +14,10 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -262,6 +264,18 @@ TEST(Access, EveryAnsweredRequestFreesItsPlaceWhateverItsOutcome) {
       next.send("GET /api/config HTTP/1.1\r\nHost: x\r\n" + auth + "Connection: close\r\n\r\n");
       EXPECT_EQ(statusOf(next.response()), 200) << "after " << request.substr(0, 60);
     }
+}
+
+TEST(Access, ServeRefusesAnEmptyTokenAndALimitAbovePerClientMaximum) {
+  // Reference: server/cli.cpp's usage errors (exit 1), checked before anything binds.
+  const std::string serve = std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 ";
+  const auto code = [](const std::string& cmd) {
+    const int st = std::system((cmd + " >/dev/null 2>&1").c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  EXPECT_EQ(code(serve + "--token ''"), 1);
+  EXPECT_EQ(code(serve + "--max-requests-per-client 0"), 1);
+  EXPECT_EQ(code(serve + "--max-requests-per-client " + std::to_string(kMaxRequestsPerClientLimit + 1)), 1);
 }
 
 }  // namespace
