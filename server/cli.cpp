@@ -13,12 +13,12 @@
 #include <sstream>
 #include <thread>
 
+#include "access.h"
 #include "bodies/modal/modal_body.h"
 #include "io/csv.h"
 #include "io/model_files.h"
 #include "io/model_io.h"
 #include "model_loader.h"
-#include "access.h"
 #include "model_store.h"
 #include "rest.h"
 #include "simulation.h"

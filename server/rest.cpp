@@ -249,8 +249,8 @@ thread_local std::optional<ClientSlot> t_slot;
 }  // namespace
 
 // Before any route (and before the body is read): the token on /api/ (401), then the
-// client's requests in flight (429). Refused requests close their connection: their body is
-// never read.
+// client's requests in flight (429). A refused request's body is never read: the answer asks
+// the client to close the connection.
 void RestServer::Impl::access() {
   http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     t_slot.reset();
