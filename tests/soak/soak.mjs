@@ -203,26 +203,33 @@ async function hostile(until) {
 // Stream client c: follows a recent run to its end (scene first, then frames), or watches a
 // live run of a stored model and leaves early (which cancels it); garbage commands mixed in.
 let ws_port = 0;
-const streams = { sessions: 0, frames: 0, ends: 0, refused: 0, errors: 0 };
+const streams = { sessions: 0, frames: 0, ends: 0, refused: {}, errors: 0 };
 function session(c, i) {
   const live = i % 4 === 3 || !recentRuns.length;
   const query = live ? 'model=pendulum' : 'run=' + recentRuns[(c + i) % recentRuns.length];
   return new Promise((res) => {
     const ws = new WebSocket(`ws://127.0.0.1:${ws_port}/stream?speed=max&${query}`);
-    let texts = 0, frames = 0;
-    const done = (ok) => { clearTimeout(timer); try { ws.terminate(); } catch {} res(ok); };
+    let texts = 0, frames = 0, over = false;
+    const done = (ok) => { over = true; clearTimeout(timer); try { ws.terminate(); } catch {} res(ok); };
     const timer = setTimeout(() => { problem(`stream ${c}: ${query}: no end in 60 s`); done(false); }, 60000);
     ws.on('unexpected-response', (req, r) => {
       let body = '';
       r.on('data', (d) => { body += d; });
       r.on('end', () => {
-        ++streams.refused;
-        if (![429, 503].includes(r.statusCode)) problem(`stream ${c}: ${query}: refused ${r.statusCode} ${body}`);
+        streams.refused[r.statusCode] = (streams.refused[r.statusCode] ?? 0) + 1;
+        // 404: a run forgotten meanwhile (finished runs are kept oldest-first, live views too).
+        const expected = live ? [429, 503] : [404, 429, 503];
+        if (!expected.includes(r.statusCode)) problem(`stream ${c}: ${query}: refused ${r.statusCode} ${body}`);
         try { JSON.parse(body); } catch { problem(`stream ${c}: refusal body not JSON: ${body}`); }
         done(true);
       });
     });
-    ws.on('error', (e) => { ++streams.errors; problem(`stream ${c}: ${query}: ${e.message}`); done(false); });
+    ws.on('error', (e) => {
+      if (over) return;  // terminate() while connecting reports an error: ours
+      ++streams.errors;
+      problem(`stream ${c}: ${query}: ${e.message}`);
+      done(false);
+    });
     ws.on('message', (data, binary) => {
       if (binary) {
         ++frames;
@@ -297,7 +304,7 @@ async function main() {
   const alive = server.child.exitCode === null && (await fetch(server.url + '/api/config')).status === 200;
   check('the server is alive', alive);
   check('stream sessions ended', streams.ends > 0 && streams.errors === 0,
-    `${streams.sessions} sessions, ${streams.ends} ended, ${streams.refused} refused, ${streams.frames} frames`);
+    `${streams.sessions} sessions, ${streams.ends} ended, ${streams.frames} frames`);
   const third = Math.floor(samples.length / 3);
   const peak = (a) => Math.max(...a);
   const warm = peak(samples.slice(third, 2 * third)), last = peak(samples.slice(2 * third));
@@ -309,7 +316,8 @@ async function main() {
     `${last.toFixed(1)} MB peak of the last third, ${samples.at(-1).toFixed(1)} MB at the end`);
   for (const [kind, s] of Object.entries(stats))
     console.log(`soak:   ${kind}: ${s.n} (${Object.entries(s.statuses).map(([k, v]) => `${k}: ${v}`).join(', ')})`);
-  console.log(`soak:   streams: ${streams.sessions} sessions, ${streams.frames} frames, ${streams.ends} ends, ${streams.refused} refused`);
+  console.log(`soak:   streams: ${streams.sessions} sessions, ${streams.frames} frames, ${streams.ends} ends, ` +
+    `refused at the handshake: ${JSON.stringify(streams.refused)}`);
 
   // SIGTERM: the server ends.
   const t0 = Date.now();
