@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "model_loader.h"
 #include "model_store.h"
 #include "rest.h"
+#include "results_store.h"
 #include "simulation.h"
 #include "stream.h"
 
@@ -220,8 +222,14 @@ void onSignal(int) { g_stop = true; }
 
 int serve(const std::vector<std::string>& args) {
   server::ServerOptions o;
+  bool results_given = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (a == "--no-results") {
+      o.results.clear();
+      results_given = true;
+      continue;
+    }
     if (i + 1 >= args.size()) throw UsageError("missing value after " + a);
     const std::string& v = args[++i];
     try {
@@ -235,6 +243,8 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--max-queued") o.runs.max_queued = std::stoul(v);
       else if (a == "--max-clients") o.max_stream_clients = std::stoul(v);
       else if (a == "--max-model-gb") o.max_model_bytes = 1e9 * std::stod(v);
+      else if (a == "--results") o.results = v, results_given = true;
+      else if (a == "--results-quota-mb") o.results_quota_bytes = std::stoull(v) << 20;
       else throw UsageError("unknown option " + a);
     } catch (const std::logic_error&) {
       throw UsageError("bad value '" + v + "' for " + a);
@@ -260,7 +270,17 @@ int serve(const std::vector<std::string>& args) {
     std::cerr << "flexmbd serve: no model '" << o.default_model << "' in " << o.models << "\n";
     return 2;
   }
-  server::RunManager runs(o.runs);
+  // Results: --results DIR, else a `results` folder next to the models folder.
+  if (!results_given)
+    o.results = (std::filesystem::path(o.models) / ".." / "results").lexically_normal().string();
+  std::shared_ptr<server::ResultsStore> results;
+  try {
+    results = server::ResultsStore::open(o.results, o.results_quota_bytes);
+  } catch (const std::exception& e) {
+    std::cerr << "flexmbd serve: " << e.what() << "\n";
+    return 2;
+  }
+  server::RunManager runs(o.runs, results);
   server::StreamOptions so;
   so.bind = o.bind;
   so.port = o.ws_port;
@@ -282,6 +302,7 @@ int serve(const std::vector<std::string>& args) {
   }
   std::cout << "flexmbd serve: http://" << o.bind << ":" << port << "/ (default model: "
             << (o.default_model.empty() ? "none" : o.default_model) << ", models: " << o.models
+            << ", results: " << (o.results.empty() ? "in memory only" : o.results)
             << ", stream: ws://" << o.bind << ":" << ws_port << "/stream, " << runs.workers()
             << " workers)" << std::endl;
   // SIGINT/SIGTERM stop the server from a watcher thread (not from the signal handler):

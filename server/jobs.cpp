@@ -12,19 +12,32 @@ const char* toString(JobStatus s) {
     case JobStatus::done: return "done";
     case JobStatus::failed: return "failed";
     case JobStatus::cancelled: return "cancelled";
+    case JobStatus::interrupted: return "interrupted";
   }
   return "failed";
 }
 
-bool isFinal(JobStatus s) {
-  return s == JobStatus::done || s == JobStatus::failed || s == JobStatus::cancelled;
+bool fromString(std::string_view name, JobStatus& out) {
+  for (JobStatus s : {JobStatus::queued, JobStatus::running, JobStatus::done, JobStatus::failed,
+                      JobStatus::cancelled, JobStatus::interrupted})
+    if (name == toString(s)) {
+      out = s;
+      return true;
+    }
+  return false;
 }
+
+bool isFinal(JobStatus s) { return s != JobStatus::queued && s != JobStatus::running; }
 
 bool operator==(JobStatus s, std::string_view name) { return name == toString(s); }
 bool operator!=(JobStatus s, std::string_view name) { return !(s == name); }
 std::ostream& operator<<(std::ostream& out, JobStatus s) { return out << toString(s); }
 
 // ---- Job ------------------------------------------------------------------------------------
+
+Job::Job(std::string id, JobStatus recovered) : id_(std::move(id)), state_(recovered) {
+  if (!isFinal(recovered)) state_ = JobStatus::interrupted;
+}
 
 JobStatus Job::state() const {
   std::lock_guard<std::mutex> lock(m_);
@@ -44,6 +57,15 @@ bool Job::cancel() {
   }
   changed();
   return true;
+}
+
+bool Job::interrupt() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (isFinal(state_)) return false;
+    if (!cancel_) interrupted_ = true;  // a client's cancel came first: it stays theirs
+  }
+  return cancel();
 }
 
 void Job::run() {
@@ -173,6 +195,30 @@ void JobQueue::forgetOld() {
   }
 }
 
+void JobQueue::adopt(const std::vector<std::shared_ptr<Job>>& jobs) {
+  std::lock_guard<std::mutex> lock(m_);
+  for (const auto& j : jobs) {
+    reserveLocked(j->id());
+    if (jobs_.count(j->id())) continue;
+    jobs_[j->id()] = j;
+    order_.push_back(j->id());
+  }
+  forgetOld();
+}
+
+void JobQueue::reserve(const std::string& id) {
+  std::lock_guard<std::mutex> lock(m_);
+  reserveLocked(id);
+}
+
+void JobQueue::reserveLocked(const std::string& id) {
+  if (id.size() <= prefix_.size() || id.compare(0, prefix_.size(), prefix_) != 0) return;
+  const std::string digits = id.substr(prefix_.size());
+  if (digits.size() > 15 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return;
+  next_id_ = std::max(next_id_, std::stol(digits) + 1);
+}
+
 std::shared_ptr<Job> JobQueue::find(const std::string& id) const {
   std::lock_guard<std::mutex> lock(m_);
   const auto it = jobs_.find(id);
@@ -193,7 +239,7 @@ void JobQueue::shutdown() {
     stopping_ = true;
     for (const auto& kv : jobs_) all.push_back(kv.second);
   }
-  for (const auto& j : all) j->cancel();
+  for (const auto& j : all) j->interrupt();
   executor_->stop();  // without m_: a worker's `ended` takes it
 }
 

@@ -1,6 +1,7 @@
 // The one job layer of `flexmbd serve` (docs/server.md, "Jobs"): runs, the runs of a batch and
 // trade-offs share one lifecycle. A job is queued, then running, then ends done, failed or
-// cancelled (final: it never changes again). A JobQueue bounds how many jobs wait, hands each
+// cancelled (final: it never changes again); a job recovered from the results folder whose
+// server stopped before it ended is `interrupted` (final too). A JobQueue bounds how many jobs wait, hands each
 // to an Executor (what runs a job: threads of this process today) and forgets the oldest
 // finished jobs past its limits. No JSON and no HTTP here.
 #pragma once
@@ -23,11 +24,13 @@
 
 namespace flexmbd::server {
 
-enum class JobStatus { queued, running, done, failed, cancelled };
+enum class JobStatus { queued, running, done, failed, cancelled, interrupted };
 
-// The REST spelling: "queued", "running", "done", "failed", "cancelled".
+// The REST spelling: "queued", "running", "done", "failed", "cancelled", "interrupted".
 const char* toString(JobStatus s);
-// done, failed and cancelled.
+// The status of a REST spelling; false for anything else.
+bool fromString(std::string_view name, JobStatus& out);
+// done, failed, cancelled and interrupted.
 bool isFinal(JobStatus s);
 // Compares with the REST spelling (status == "done").
 bool operator==(JobStatus s, std::string_view name);
@@ -48,6 +51,8 @@ class JobRefused : public std::runtime_error {
 class Job {
  public:
   explicit Job(std::string id) : id_(std::move(id)) {}
+  // A job recovered in a final state: it never runs.
+  Job(std::string id, JobStatus recovered);
   virtual ~Job() = default;
   Job(const Job&) = delete;
   Job& operator=(const Job&) = delete;
@@ -60,6 +65,10 @@ class Job {
   // Asks the job to stop: a queued job is cancelled at once, a running one when its work
   // next polls the flag. False when it has already ended.
   bool cancel();
+  // Cancels on the server's behalf (shutdown): the job ends cancelled as with cancel(), and
+  // interrupted() then says that no client asked for it. False when it has already ended.
+  bool interrupt();
+  bool interrupted() const { return interrupted_.load(); }
   // Runs the job on the calling thread (an executor's): queued -> running -> final. Does
   // nothing for a job cancelled while queued.
   void run();
@@ -81,7 +90,7 @@ class Job {
 
  private:
   const std::string id_;
-  std::atomic<bool> cancel_{false};
+  std::atomic<bool> cancel_{false}, interrupted_{false};
   mutable std::mutex m_;
   JobStatus state_ = JobStatus::queued;
 };
@@ -135,15 +144,21 @@ class JobQueue {
   // Accepts every job (queued, ids from newId) or none: throws JobRefused, 429 when they do
   // not fit, 503 once shut down.
   void submit(const std::vector<std::shared_ptr<Job>>& jobs);
+  // Adds jobs recovered in a final state (oldest first; they never run). newId() continues
+  // after the highest of their ids.
+  void adopt(const std::vector<std::shared_ptr<Job>>& jobs);
+  // newId() continues after `id` when it is one of this queue's (prefix and serial).
+  void reserve(const std::string& id);
   std::shared_ptr<Job> find(const std::string& id) const;
   std::vector<std::shared_ptr<Job>> list() const;  // oldest first
   int slots() const { return executor_->slots(); }
   const QueueLimits& limits() const { return limits_; }
-  // Cancels every job and stops the executor. Later submissions get 503.
+  // Interrupts every job and stops the executor. Later submissions get 503.
   void shutdown();
 
  private:
-  void forgetOld();  // with m_ held
+  void forgetOld();                        // with m_ held
+  void reserveLocked(const std::string& id);  // with m_ held
 
   const std::string noun_, prefix_;
   const QueueLimits limits_;

@@ -31,7 +31,8 @@ void usage() {
                "                   [--out TABLE.csv] [--json REPORT.json] [--svg PLOT.svg] [--quiet]\n"
                "  flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]\n"
                "                [--web DIR] [--default-model NAME] [--workers N] [--max-queued N]\n"
-               "                [--max-clients N] [--max-model-gb G]\n";
+               "                [--max-clients N] [--max-model-gb G]\n"
+               "                [--results DIR | --no-results] [--results-quota-mb N]\n";
 }
 
 }  // namespace

@@ -121,7 +121,8 @@ struct RestServer::Impl {
   RunManager& runs;
   TradeoffJobs tradeoffs;
   httplib::Server http;
-  Impl(const ServerOptions& o, RunManager& r) : options(o), store(o.models), runs(r) {}
+  Impl(const ServerOptions& o, RunManager& r)
+      : options(o), store(o.models), runs(r), tradeoffs(4, 16, r.results()) {}
   // The size check's limits: the server's, raised by its option.
   SizeLimits sizeLimits() const { return {options.max_model_bytes, "serve --max-model-gb"}; }
   void routes();
@@ -463,9 +464,13 @@ void RestServer::Impl::batchRoutes() {
       rows.push_back(std::move(row));
     }
     if (as_csv) return res.set_content(csv.str(), "text/csv");
-    // A batch is done once every run has ended, else running (queued runs included).
+    // A batch is done once every run has ended (interrupted when one was), else running.
     const std::size_t finished = b->finished();
-    const JobStatus status = finished == b->runs.size() ? JobStatus::done : JobStatus::running;
+    const bool cut = std::any_of(b->runs.begin(), b->runs.end(),
+                                 [](const auto& r) { return r->state() == JobStatus::interrupted; });
+    const JobStatus status = finished < b->runs.size() ? JobStatus::running
+                             : cut                     ? JobStatus::interrupted
+                                                       : JobStatus::done;
     reply(res, 200, json{{"id", b->id}, {"model", b->model}, {"paths", b->paths},
                          {"columns", header}, {"status", toString(status)}, {"finished", finished},
                          {"count", b->runs.size()}, {"rows", rows}});
@@ -509,15 +514,15 @@ void RestServer::Impl::tradeoffRoutes() {
     if (!tradeoffs.snapshot(req.matches[1], s))
       return error(res, 404, "no trade-off '" + std::string(req.matches[1]) + "'");
     if (wantsCsv(req)) {
-      if (!s.report)
+      if (!s.outputs)
         return error(res, 409, "trade-off " + s.id + " is " + toString(s.status) + ": no table yet");
-      res.set_content(tradeoffCsv(*s.report), "text/csv");
+      res.set_content(s.outputs->csv, "text/csv");
       return;
     }
     json out{{"id", s.id}, {"model", s.model}, {"status", toString(s.status)}, {"done", s.done},
              {"total", s.total}, {"running", s.running}};
     if (!s.errors.empty()) out["errors"] = issuesJson(s.errors);
-    if (s.report) out["report"] = tradeoffJson(*s.report);
+    if (s.outputs) out["report"] = s.outputs->report;
     reply(res, 200, out);
   });
   // GET /api/tradeoff/{id}/plot.svg: the work-precision plot.
@@ -525,9 +530,9 @@ void RestServer::Impl::tradeoffRoutes() {
     TradeoffSnapshot s;
     if (!tradeoffs.snapshot(req.matches[1], s))
       return error(res, 404, "no trade-off '" + std::string(req.matches[1]) + "'");
-    if (!s.report)
+    if (!s.outputs)
       return error(res, 409, "trade-off " + s.id + " is " + toString(s.status) + ": no plot yet");
-    res.set_content(workPrecisionSvg(*s.report), "image/svg+xml");
+    res.set_content(s.outputs->svg, "image/svg+xml");
   });
   http.Delete(R"(/api/tradeoff/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
     TradeoffSnapshot before;

@@ -6,6 +6,7 @@
 // message: the server never crashes on a request.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,10 @@ struct ServerOptions {
   double max_model_bytes = 4e9;  // memory a model may need (analysis/model_size.h)
   RunLimits runs;
   std::size_t max_stream_clients = 64;
+  // The results folder (results_store.h): "" keeps results in memory only. `flexmbd serve`
+  // defaults to a `results` folder next to the models folder.
+  std::string results;
+  std::uint64_t results_quota_bytes = std::uint64_t(1024) << 20;
 };
 
 class RestServer {

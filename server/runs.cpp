@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "model_loader.h"
+#include "results_store.h"
 #include "scene.h"
 #include "simulation.h"
 #include "util/cpu_clock.h"
@@ -11,6 +12,39 @@
 namespace flexmbd::server {
 
 Run::Run(std::string id) : Job(std::move(id)) {}
+
+Run::Run(const RunRecord& r)
+    : Job(r.status.id, r.status.status), model_(r.status.model), scene_(r.scene), live_(r.live),
+      output_step_(r.output_step), st_(r.status), columns_(r.columns), rows_(r.rows) {
+  started_ = true;
+  if (!isFinal(r.status.status)) {
+    st_.status = JobStatus::interrupted;
+    st_.error = "interrupted: the server stopped before the run ended (recorded at t = " +
+                std::to_string(r.status.t) + " s)";
+  }
+}
+
+void Run::changed() {
+  ++version_;
+  if (state() == JobStatus::running) started_ = true;
+  if (on_change_) on_change_(*this);
+}
+
+RunRecord Run::record(Keep keep) const {
+  RunRecord r;
+  r.status = status();
+  if (r.status.status == JobStatus::cancelled && interrupted()) {
+    r.status.status = JobStatus::interrupted;
+    r.status.error = "interrupted: the server stopped at t = " + std::to_string(r.status.t) + " s";
+  }
+  r.live = live_;
+  r.output_step = output_step_;
+  r.columns = columns_;
+  if (keep != Keep::last_row) r.scene = scene_;
+  if (keep == Keep::all) results(r.columns, r.rows);
+  if (keep == Keep::last_row) r.rows = lastRow();
+  return r;
+}
 
 RunStatus Run::status() const {
   const JobStatus state = this->state();  // first: once it is final, so is the record below
@@ -144,10 +178,72 @@ std::size_t Batch::finished() const {
       std::count_if(runs.begin(), runs.end(), [](const auto& r) { return r->finished(); }));
 }
 
-RunManager::RunManager(const RunLimits& limits)
-    : limits_(limits),
+RunManager::RunManager(const RunLimits& limits, std::shared_ptr<ResultsStore> results)
+    : limits_(limits), results_(std::move(results)),
       queue_("runs", "r", QueueLimits{limits.max_queued, limits.max_kept, limits.max_kept_bytes},
-             std::make_unique<LocalPool>(limits.workers)) {}
+             std::make_unique<LocalPool>(limits.workers)) {
+  if (results_) recover();
+}
+
+// The recorded runs and batches, in id order. One recorded before it ended (the server died)
+// comes back interrupted, and is recorded again so (final: the quota may remove it).
+void RunManager::recover() {
+  std::map<std::string, std::shared_ptr<Run>> by_id;
+  std::vector<std::shared_ptr<Job>> jobs;
+  for (const RunRecord& r : results_->takeRuns()) {
+    auto run = std::shared_ptr<Run>(new Run(r));
+    if (!isFinal(r.status.status)) results_->save(run->record(Run::Keep::all));
+    by_id[run->id()] = run;
+    jobs.push_back(run);
+  }
+  queue_.adopt(jobs);
+  std::lock_guard<std::mutex> lock(m_);
+  for (const BatchRecord& r : results_->takeBatches()) {
+    auto b = std::make_shared<Batch>(Batch{r.id, r.model, r.paths, r.values, r.columns, {}});
+    for (const RunRecord& rr : r.runs) {
+      queue_.reserve(rr.status.id);  // a run forgotten or never started keeps its id
+      const auto it = by_id.find(rr.status.id);
+      b->runs.push_back(it != by_id.end() ? it->second : std::shared_ptr<Run>(new Run(rr)));
+    }
+    next_batch_ = std::max(next_batch_, std::stol(r.id.substr(1)) + 1);
+    keepBatch(b);
+    if (!r.final) recordBatch(*b);
+  }
+}
+
+void RunManager::keepBatch(std::shared_ptr<Batch> b) {
+  for (const auto& run : b->runs) batch_of_[run->id()] = b->id;
+  batches_[b->id] = b;
+  batch_order_.push_back(b->id);
+  while (batch_order_.size() > limits_.max_batches_kept) {
+    for (const auto& run : batches_[batch_order_.front()]->runs) batch_of_.erase(run->id());
+    batches_.erase(batch_order_.front());
+    batch_order_.pop_front();
+  }
+}
+
+// Under m_: the record of the batch's last change is the last one saved.
+void RunManager::recordBatch(const Batch& b) {
+  BatchRecord r{b.id, b.model, b.paths, b.values, b.columns, {}, b.finished() == b.runs.size()};
+  for (const auto& run : b.runs) r.runs.push_back(run->record(Run::Keep::last_row));
+  results_->save(std::move(r));
+}
+
+void RunManager::persist(const Run& run) {
+  const JobStatus s = run.state();
+  if (s == JobStatus::running) {
+    results_->save(run.record(Run::Keep::marker));
+    return;
+  }
+  if (!isFinal(s)) return;
+  // A run the shutdown stopped before it started has nothing to keep (its batch lists it).
+  if (run.started() || !run.interrupted()) results_->save(run.record(Run::Keep::all));
+  std::lock_guard<std::mutex> lock(m_);
+  const auto of = batch_of_.find(run.id());
+  if (of == batch_of_.end()) return;
+  const auto& b = batches_.at(of->second);
+  if (b->finished() == b->runs.size()) recordBatch(*b);
+}
 
 RunManager::~RunManager() { shutdown(); }
 
@@ -187,6 +283,7 @@ std::shared_ptr<Run> RunManager::prepare(LoadedModel loaded, const std::string& 
   run->st_.model = run->model_;
   run->st_.t_end = so.analysis == "static" ? 1.0 : so.t_end;
   run->sim_ = std::move(sim);
+  if (results_) run->on_change_ = [this](const Run& r) { persist(r); };
   return run;
 }
 
@@ -198,12 +295,8 @@ std::shared_ptr<Batch> RunManager::addBatch(Batch batch) {
   std::lock_guard<std::mutex> lock(m_);
   batch.id = "b" + std::to_string(next_batch_++);
   auto b = std::make_shared<Batch>(std::move(batch));
-  batches_[b->id] = b;
-  batch_order_.push_back(b->id);
-  while (batch_order_.size() > limits_.max_batches_kept) {
-    batches_.erase(batch_order_.front());
-    batch_order_.pop_front();
-  }
+  keepBatch(b);
+  if (results_) recordBatch(*b);
   return b;
 }
 

@@ -3,12 +3,16 @@
 // server's job queue (jobs.h), integrated on its pool of worker threads. Each run records its
 // sensor rows (results as CSV or JSON, kept when it fails) and its frames (docs/streaming.md)
 // for stream clients, live and replay. Batches are sets of runs from one model and a sweep.
-// No JSON and no HTTP here: rest.cpp and stream.cpp are the edges.
+// With a results folder (results_store.h) runs are recorded when they start and end, batches
+// when they are made and when their runs have ended, and both are listed again when the
+// server starts (their frames are not kept: no replay after a restart).
+// No JSON and no HTTP here: rest.cpp, stream.cpp and results_store.cpp are the edges.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,6 +28,9 @@ class Simulation;
 }
 
 namespace flexmbd::server {
+
+class ResultsStore;
+struct RunRecord;
 
 struct RunLimits {
   int workers = 0;                         // threads integrating runs; 0 = one per core
@@ -86,14 +93,24 @@ class Run final : public Job {
   // Frees the results and frames of a forgotten run but its last row (batch tables show it).
   void release() override;
 
+  // What the results folder keeps: `marker` (status and scene, when it starts), `all` (and
+  // every row) or `last_row` (status and last row, in a batch's record). A run the shutdown
+  // cancelled is recorded as interrupted.
+  enum class Keep { marker, all, last_row };
+  RunRecord record(Keep keep) const;
+  // It has started running (then it has a record).
+  bool started() const { return started_.load(); }
+
  protected:
   JobStatus execute(const std::atomic<bool>& cancel) override;
   void cancelledWhileQueued() override;
-  void changed() override { ++version_; }
+  void changed() override;
 
  private:
   friend class RunManager;
   explicit Run(std::string id);
+  // A recorded run (final; one recorded before it ended is interrupted).
+  explicit Run(const RunRecord& recovered);
 
   std::string model_, scene_;
   bool live_ = false;
@@ -101,6 +118,8 @@ class Run final : public Job {
   std::size_t max_frame_bytes_ = 0;
   std::unique_ptr<Simulation> sim_;  // released when the run ends
   std::atomic<std::uint64_t> version_{0};
+  std::atomic<bool> started_{false};
+  std::function<void(const Run&)> on_change_;  // after every change of state (the record)
 
   mutable std::mutex m_;
   RunStatus st_;
@@ -125,7 +144,9 @@ struct Batch {
 // The runs and batches of the server: one JobQueue of runs (ids r1, r2, ...).
 class RunManager {
  public:
-  explicit RunManager(const RunLimits& limits = {});
+  // With `results`, the runs and batches recorded there are listed first (ids continue after
+  // theirs) and new ones are recorded there.
+  explicit RunManager(const RunLimits& limits = {}, std::shared_ptr<ResultsStore> results = nullptr);
   ~RunManager();  // shutdown()
 
   // Parses (text after overrides), loads referenced files from base_dir and compiles; every
@@ -146,17 +167,26 @@ class RunManager {
   std::vector<std::shared_ptr<Run>> list() const;
   int workers() const { return queue_.slots(); }
   const RunLimits& limits() const { return limits_; }
+  // The results folder (nullptr: results in memory only).
+  const std::shared_ptr<ResultsStore>& results() const { return results_; }
 
   // Cancels every queued and running run and joins the workers. Later submissions get 503.
   void shutdown() { queue_.shutdown(); }
 
  private:
+  void recover();
+  void keepBatch(std::shared_ptr<Batch> b);   // with m_ held
+  void recordBatch(const Batch& b);           // with m_ held
+  void persist(const Run& run);               // a run's state changed
+
   RunLimits limits_;
+  std::shared_ptr<ResultsStore> results_;
   JobQueue queue_;
   mutable std::mutex m_;  // the batches
   long next_batch_ = 1;
   std::map<std::string, std::shared_ptr<Batch>> batches_;
   std::deque<std::string> batch_order_;
+  std::map<std::string, std::string> batch_of_;  // run id -> its batch's id
 };
 
 }  // namespace flexmbd::server

@@ -2,11 +2,22 @@
 
 #include <algorithm>
 
+#include "results_store.h"
+
 namespace flexmbd::server {
 
-TradeoffJob::TradeoffJob(std::string id, std::string model, std::shared_ptr<PreparedTradeoff> prepared)
-    : Job(std::move(id)), model_(std::move(model)), prepared_(std::move(prepared)) {
+TradeoffJob::TradeoffJob(std::string id, std::string model, std::shared_ptr<PreparedTradeoff> prepared,
+                         std::shared_ptr<ResultsStore> results)
+    : Job(std::move(id)), model_(std::move(model)), results_(std::move(results)),
+      prepared_(std::move(prepared)) {
   total_ = tradeoffRuns(*prepared_);
+}
+
+TradeoffJob::TradeoffJob(const TradeoffRecord& r)
+    : Job(r.id, r.status), model_(r.model), done_(r.done), total_(r.total), errors_(r.errors),
+      outputs_(r.outputs) {
+  if (!isFinal(r.status))
+    errors_.push_back({"", "interrupted: the server stopped before the trade-off ended"});
 }
 
 TradeoffSnapshot TradeoffJob::snapshot() const {
@@ -19,9 +30,36 @@ TradeoffSnapshot TradeoffJob::snapshot() const {
   out.done = out.status == JobStatus::done ? total_ : done_;
   out.total = total_;
   out.errors = errors_;
-  if (out.status == JobStatus::done || out.status == JobStatus::cancelled)
-    out.report = std::make_shared<const TradeoffReport>(report_);
+  if (out.status == JobStatus::done || out.status == JobStatus::cancelled) {
+    out.report = report_;
+    out.outputs = outputs_;
+  } else if (out.status == JobStatus::interrupted) {
+    out.outputs = outputs_;  // recovered: the report of a trade-off interrupted at shutdown
+  }
   return out;
+}
+
+TradeoffRecord TradeoffJob::record() const {
+  const TradeoffSnapshot s = snapshot();
+  TradeoffRecord r{s.id, s.model, s.status, s.done, s.total, s.errors, s.outputs};
+  // Cancelled by the server's shutdown, not by a client.
+  if (s.status == JobStatus::cancelled && interrupted()) {
+    r.status = JobStatus::interrupted;
+    r.errors.push_back({"", "interrupted: the server stopped before the trade-off ended"});
+  }
+  return r;
+}
+
+void TradeoffJob::changed() {
+  if (!results_) return;
+  const JobStatus s = state();
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (s == JobStatus::running) started_ = true;
+    // One that never started and was stopped by the shutdown leaves nothing to keep.
+    if (isFinal(s) && !started_ && interrupted()) return;
+  }
+  if (s == JobStatus::running || isFinal(s)) results_->save(record());
 }
 
 JobStatus TradeoffJob::execute(const std::atomic<bool>& cancel) {
@@ -41,21 +79,45 @@ JobStatus TradeoffJob::execute(const std::atomic<bool>& cancel) {
         running_ = running;
       },
       &cancel);
+  const JobStatus end = cancel ? JobStatus::cancelled : ok ? JobStatus::done : JobStatus::failed;
   std::lock_guard<std::mutex> lock(m_);
-  report_ = std::move(report);
+  if (end != JobStatus::failed) keep(std::move(report));
   errors_ = std::move(errors);
   running_.clear();
-  return cancel ? JobStatus::cancelled : ok ? JobStatus::done : JobStatus::failed;
+  return end;
 }
 
-TradeoffJobs::TradeoffJobs(size_t max_queued, size_t keep)
-    : queue_("trade-offs", "T", QueueLimits{max_queued, keep}, std::make_unique<LocalPool>(1)) {}
+void TradeoffJob::cancelledWhileQueued() {
+  std::lock_guard<std::mutex> lock(m_);
+  keep(TradeoffReport{});  // an empty report, as for any cancelled one
+}
+
+// Rendered once: what GET /api/tradeoff/{id} serves, and the results folder keeps.
+void TradeoffJob::keep(TradeoffReport report) {
+  outputs_ = std::make_shared<const TradeoffOutputs>(
+      TradeoffOutputs{tradeoffJson(report), tradeoffCsv(report), workPrecisionSvg(report)});
+  report_ = std::make_shared<const TradeoffReport>(std::move(report));
+}
+
+TradeoffJobs::TradeoffJobs(size_t max_queued, size_t keep, std::shared_ptr<ResultsStore> results)
+    : queue_("trade-offs", "T", QueueLimits{max_queued, keep}, std::make_unique<LocalPool>(1)),
+      results_(std::move(results)) {
+  if (!results_) return;
+  std::vector<std::shared_ptr<Job>> recovered;
+  for (const TradeoffRecord& r : results_->takeTradeoffs()) {
+    auto job = std::make_shared<TradeoffJob>(r);
+    // Recorded before it ended: recorded again as interrupted, so that the quota may remove it.
+    if (!isFinal(r.status)) results_->save(job->record());
+    recovered.push_back(std::move(job));
+  }
+  queue_.adopt(recovered);
+}
 
 TradeoffJobs::~TradeoffJobs() { shutdown(); }
 
 std::string TradeoffJobs::submit(std::shared_ptr<PreparedTradeoff> prepared,
                                  const std::string& model) {
-  auto job = std::make_shared<TradeoffJob>(queue_.newId(), model, std::move(prepared));
+  auto job = std::make_shared<TradeoffJob>(queue_.newId(), model, std::move(prepared), results_);
   queue_.submit({job});
   return job->id();
 }

@@ -1,6 +1,8 @@
 // Trade-off jobs of the server (POST /api/tradeoff): validated on the request's thread, then
 // jobs of a job queue (jobs.h) of their own with one worker, so that they run one at a time
-// and their CPU times compare; kept for reading until newer ones push them out. No HTTP here.
+// and their CPU times compare; kept for reading until newer ones push them out. With a results
+// folder (results_store.h) each is recorded when it starts and when it ends, and the recorded
+// ones are listed again when the server starts. No HTTP here.
 #pragma once
 
 #include <memory>
@@ -13,37 +15,63 @@
 
 namespace flexmbd::server {
 
+class ResultsStore;
+struct TradeoffRecord;
+
+// A trade-off report as the server serves it: JSON, the table (CSV) and the plot (SVG).
+struct TradeoffOutputs {
+  nlohmann::ordered_json report;
+  std::string csv, svg;
+};
+
 // A copy of a trade-off's state, safe to read without a lock.
 struct TradeoffSnapshot {
   std::string id, model, running;  // running: the run in progress
   JobStatus status = JobStatus::queued;
   int done = 0, total = 0;
   std::vector<spec::Issue> errors;               // why it failed (the reference run)
-  std::shared_ptr<const TradeoffReport> report;  // once it is done or cancelled
+  std::shared_ptr<const TradeoffReport> report;  // once it is done or cancelled (not recovered)
+  std::shared_ptr<const TradeoffOutputs> outputs;  // the same report as served, recovered too
 };
 
 class TradeoffJob final : public Job {
  public:
-  TradeoffJob(std::string id, std::string model, std::shared_ptr<PreparedTradeoff> prepared);
+  // `results`: where it is recorded (nullptr: nowhere).
+  TradeoffJob(std::string id, std::string model, std::shared_ptr<PreparedTradeoff> prepared,
+              std::shared_ptr<ResultsStore> results = nullptr);
+  // A recorded trade-off (final; one recorded before it ended is interrupted).
+  explicit TradeoffJob(const TradeoffRecord& recovered);
   TradeoffSnapshot snapshot() const;
+  // What the results folder keeps of it.
+  TradeoffRecord record() const;
 
  protected:
   JobStatus execute(const std::atomic<bool>& cancel) override;
+  void cancelledWhileQueued() override;
+  void changed() override;
 
  private:
+  // The report and what is served of it, with m_ held.
+  void keep(TradeoffReport report);
+
   const std::string model_;
+  const std::shared_ptr<ResultsStore> results_;
+  bool started_ = false;  // it has run (with m_)
   mutable std::mutex m_;
   std::shared_ptr<PreparedTradeoff> prepared_;  // released when it has run
   int done_ = 0, total_ = 0;
   std::string running_;
   std::vector<spec::Issue> errors_;
-  TradeoffReport report_;
+  std::shared_ptr<const TradeoffReport> report_;
+  std::shared_ptr<const TradeoffOutputs> outputs_;
 };
 
 class TradeoffJobs {
  public:
   // At most `max_queued` jobs wait; the `keep` newest ended jobs are kept (ids T1, T2, ...).
-  explicit TradeoffJobs(size_t max_queued = 4, size_t keep = 16);
+  // With `results`, the trade-offs recorded there are listed first (ids continue after them).
+  explicit TradeoffJobs(size_t max_queued = 4, size_t keep = 16,
+                        std::shared_ptr<ResultsStore> results = nullptr);
   ~TradeoffJobs();  // shutdown()
 
   // The new job's id. Throws JobRefused when the queue is full (429) or stopping (503).
@@ -57,6 +85,7 @@ class TradeoffJobs {
 
  private:
   JobQueue queue_;
+  std::shared_ptr<ResultsStore> results_;
 };
 
 }  // namespace flexmbd::server

@@ -1,6 +1,6 @@
 // A real `flexmbd serve` in the test process, on ephemeral loopback ports: the run manager,
 // the REST server and the stream server, each on its own threads, with a models folder and a
-// web folder of their own. And a WebSocket client (websocketpp) that records what it gets.
+// web folder of their own, and the results folder the options name (none by default). And a WebSocket client (websocketpp) that records what it gets.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -22,6 +22,7 @@
 
 #include "model_store.h"
 #include "rest.h"
+#include "results_store.h"
 #include "stream.h"
 
 namespace flexmbd::server::testing {
@@ -29,6 +30,7 @@ namespace flexmbd::server::testing {
 struct LiveServer {
   std::string dir;
   std::unique_ptr<ModelStore> store;
+  std::shared_ptr<ResultsStore> results;
   std::unique_ptr<RunManager> runs;
   std::unique_ptr<RestServer> rest;
   std::unique_ptr<StreamServer> stream;
@@ -43,7 +45,8 @@ struct LiveServer {
     o.port = 0;
     o.models = dir + "/models";
     o.web = dir + "/web";
-    runs = std::make_unique<RunManager>(o.runs);
+    results = ResultsStore::open(o.results, o.results_quota_bytes);
+    runs = std::make_unique<RunManager>(o.runs, results);
     so.port = 0;
     store = std::make_unique<ModelStore>(o.models);
     stream = std::make_unique<StreamServer>(so, *runs, StreamServer::storedModels(*store, *runs));

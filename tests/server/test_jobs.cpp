@@ -1,7 +1,8 @@
 // The job layer of the server (server/jobs.h) without runs: the statuses as the REST API spells
 // them, the lifecycle (queued -> running -> final; a queued job cancelled at once and never
 // run), a submission accepted whole or refused whole (429), 503 once shut down, and finished
-// jobs forgotten past the limit, oldest first. Reference: docs/server.md, "Jobs".
+// jobs forgotten past the limit, oldest first; `interrupted`, shutdown's interrupt and jobs
+// adopted from the results folder. Reference: docs/server.md, "Jobs".
 #include "jobs.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@ namespace {
 class GateJob final : public Job {
  public:
   using Job::Job;
+  GateJob(std::string id, JobStatus recovered) : Job(std::move(id), recovered) {}
   std::atomic<bool> open{false};
   std::atomic<int> executed{0}, released{0};
   std::size_t bytes() const override { return 10; }
@@ -162,6 +164,51 @@ TEST(Jobs, FinishedJobsPastTheLimitsAreForgottenOldestFirst) {
   EXPECT_EQ(kept[0], quick[1]);
   EXPECT_EQ(kept[1], quick[2]);
   EXPECT_EQ(held->released, 1);
+}
+
+TEST(Jobs, InterruptedIsAFinalStatusAndEverySpellingReadsBack) {
+  // docs/server.md, "Jobs": a job whose server stopped before it ended is "interrupted".
+  EXPECT_STREQ(toString(JobStatus::interrupted), "interrupted");
+  EXPECT_TRUE(isFinal(JobStatus::interrupted));
+  for (JobStatus s : {JobStatus::queued, JobStatus::running, JobStatus::done, JobStatus::failed,
+                      JobStatus::cancelled, JobStatus::interrupted}) {
+    JobStatus back = JobStatus::failed;
+    EXPECT_TRUE(fromString(toString(s), back));
+    EXPECT_EQ(back, s);
+  }
+  JobStatus back;
+  EXPECT_FALSE(fromString("finished", back));
+  EXPECT_FALSE(fromString("", back));
+}
+
+TEST(Jobs, ShutdownInterruptsWhatRunsButAClientsCancelStaysTheirs) {
+  JobQueue q("jobs", "j", QueueLimits{}, std::make_unique<LocalPool>(2));
+  const auto a = gate(q), b = gate(q);
+  q.submit({a, b});
+  waitFor(*a, JobStatus::running);
+  waitFor(*b, JobStatus::running);
+  EXPECT_TRUE(b->cancel());  // a client's
+  q.shutdown();
+  // Both end cancelled (the shutdown's contract); only the one nobody asked to stop says so.
+  EXPECT_EQ(a->state(), JobStatus::cancelled);
+  EXPECT_EQ(b->state(), JobStatus::cancelled);
+  EXPECT_TRUE(a->interrupted());
+  EXPECT_FALSE(b->interrupted());
+}
+
+TEST(Jobs, AdoptedJobsAreListedInTheirFinalStateAndNewIdsContinueAfterThem) {
+  JobQueue q("jobs", "j", QueueLimits{}, std::make_unique<LocalPool>(1));
+  const auto done = std::make_shared<GateJob>("j3", JobStatus::done);
+  const auto cut = std::make_shared<GateJob>("j12", JobStatus::running);  // recorded unfinished
+  q.adopt({done, cut});
+  EXPECT_EQ(cut->state(), JobStatus::interrupted);  // never listed as running or done
+  EXPECT_EQ(q.list().size(), 2u);
+  EXPECT_EQ(q.find("j12"), cut);
+  q.reserve("j20");
+  q.reserve("x99");    // another queue's: ignored
+  q.reserve("j0x7");   // not a serial: ignored
+  EXPECT_EQ(q.newId(), "j21");
+  EXPECT_EQ(done->executed, 0);
 }
 
 }  // namespace

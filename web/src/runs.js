@@ -4,7 +4,7 @@ import { app, api, setStatus } from './app.js';
 import { editorText, showErrors } from './editor.js';
 import { openStream } from './stream.js';
 import { updatePlots } from './plots.js';
-import { isFinal } from './status.js';
+import { isFailure, isFinal } from './status.js';
 
 function label(model) {
   const parts = [];
@@ -56,7 +56,7 @@ async function pollRun() {
     app.runStatus = s;
     const pct = Math.round(100 * (s.progress ?? 0));
     const done = isFinal(s.status);
-    if (s.status === 'failed') setStatus(`run ${id} failed: ${s.error}`, true);
+    if (isFailure(s.status)) setStatus(`run ${id} ${s.status}: ${s.error}`, true);
     else setStatus(`run ${id}: ${s.status} ${pct}%  t = ${(+s.t).toPrecision(4)} s, ${s.steps} steps, ` +
                    `CPU ${(+s.cpu_s).toFixed(2)} s` + (s.warnings?.length ? `; ${s.warnings.join('; ')}` : ''));
     await fetchResult(id);

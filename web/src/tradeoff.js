@@ -2,7 +2,7 @@
 // over integrators, steps and formulations; progress, verdict, warnings and the plot.
 import { app, $, api } from './app.js';
 import { editorText } from './editor.js';
-import { isFinal } from './status.js';
+import { isFailure, isFinal } from './status.js';
 
 // "beam=rigid,modal:4; plate=ancf-plate:2x2" -> {beam: [...], plate: [...]}
 function parseFormulations(text) {
@@ -61,7 +61,7 @@ async function pollTradeoff(id) {
   $('to-run').disabled = false;
   if (!st.report) {
     const errs = st.errors ?? [];
-    return toStatus(`${st.status}: ` + errs.map((e) => e.message).join('; '), st.status === 'failed');
+    return toStatus(`${st.status}: ` + errs.map((e) => e.message).join('; '), isFailure(st.status));
   }
   app.tradeoff.report = st.report;
   const rep = st.report;
