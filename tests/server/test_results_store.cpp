@@ -220,7 +220,8 @@ TEST(ResultsStore, RunsBatchesAndTradeoffsAreServedTheSameAfterARestart) {
     run_json = text(c, "/api/runs/r1/result");
     const json b = post(c, "/api/batch", {{"model", "pend"}, {"sweep", {{"solver.step", {1e-3, 2e-3}}}}});
     EXPECT_EQ(b["runs"], json::array({"r2", "r3"}));
-    batch = waitEnded(c, "/api/batch/b1");
+    waitEnded(c, "/api/batch/b1");
+    batch = get(c, "/api/batch/b1");  // settled: the statuses of its rows are final too
     batch_csv = text(c, "/api/batch/b1?format=csv");
     post(c, "/api/tradeoff", {{"model", "pend"}, {"integrators", {"hht"}}, {"steps", {4e-3}}});
     tradeoff = waitEnded(c, "/api/tradeoff/T1");
@@ -267,7 +268,7 @@ TEST(ResultsStore, ARunTheServerStoppedComesBackInterruptedWithItsRows) {
     httplib::Client c("127.0.0.1", s.port);
     // r1 runs, r2 waits for the one worker.
     post(c, "/api/batch", {{"model", "long"}, {"sweep", {{"solver.step", {1e-3, 2e-3}}}}});
-    json st;
+    json st = json::object();
     for (int i = 0; i < 3000 && !(st.value("status", "") == "running" && st.value("rows", 0) > 5); ++i) {
       st = get(c, "/api/runs/r1");
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -292,6 +293,7 @@ TEST(ResultsStore, ARunTheServerStoppedComesBackInterruptedWithItsRows) {
   EXPECT_EQ(batch["status"], "interrupted") << batch;
   EXPECT_EQ(batch["rows"][0]["status"], "interrupted");
   EXPECT_EQ(batch["rows"][1]["status"], "interrupted");
+  s.writeModel("long", testing::pendulum(0.01, 0.01));
   EXPECT_EQ(post(c, "/api/runs", {{"model", "long"}, {"set", {{"solver.t_end", 0.01}}}})["id"], "r3");
 }
 
