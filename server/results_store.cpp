@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -73,11 +72,22 @@ bool isTemporary(const std::string& name) {
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double numOf(const json& j) { return j.is_null() ? NAN : j.get<double>(); }
 
+bool littleEndian() {
+  const std::uint16_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
 std::string encode(const json& header, const std::vector<double>& values) {
   const std::string h = header.dump(-1, ' ', false, json::error_handler_t::replace);
   std::string out = kMagic + std::to_string(h.size()) + "\n" + h;
   const std::size_t at = out.size();
   out.resize(at + 8 * values.size());
+  if (littleEndian()) {  // the bytes as they are in memory
+    if (!values.empty()) std::memcpy(&out[at], values.data(), 8 * values.size());
+    return out;
+  }
   for (std::size_t i = 0; i < values.size(); ++i) {
     std::uint64_t bits;
     std::memcpy(&bits, &values[i], 8);
@@ -111,6 +121,10 @@ bool decode(const std::string& bytes, json& header, std::vector<double>& values,
                  std::to_string(n) + " values",
            false;
   values.resize(n);
+  if (littleEndian()) {
+    if (n) std::memcpy(values.data(), &bytes[at], 8 * n);
+    return true;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t bits = 0;
     for (int b = 0; b < 8; ++b)
@@ -276,13 +290,13 @@ bool writeAtomically(const std::string& dir, const std::string& file, const std:
   return true;
 }
 
-bool readFile(const std::string& path, std::string& out) {
+bool readFile(const std::string& path, std::uint64_t size, std::string& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
-  std::ostringstream s;
-  s << in.rdbuf();
-  out = s.str();
-  return !in.bad();
+  out.resize(size);
+  in.read(&out[0], static_cast<std::streamsize>(size));
+  out.resize(static_cast<std::size_t>(in.gcount()));
+  return !in.bad() && in.peek() == std::char_traits<char>::eof();
 }
 
 long serialOfAny(const std::string& id) { return id.size() > 1 ? std::stol(id.substr(1)) : 0; }
@@ -355,7 +369,7 @@ void ResultsStore::scan() {
       warn("skipped '" + name + "': larger than the quota or unreadable");
       continue;
     }
-    if (!readFile(it->path().string(), bytes) || !decode(bytes, header, values, why)) {
+    if (!readFile(it->path().string(), size, bytes) || !decode(bytes, header, values, why)) {
       warn("skipped '" + name + "': " + (why.empty() ? "unreadable" : why));
       continue;
     }

@@ -13,9 +13,10 @@ namespace flexmbd::server {
 
 Run::Run(std::string id) : Job(std::move(id)) {}
 
-Run::Run(const RunRecord& r)
-    : Job(r.status.id, r.status.status), model_(r.status.model), scene_(r.scene), live_(r.live),
-      output_step_(r.output_step), st_(r.status), columns_(r.columns), rows_(r.rows) {
+Run::Run(RunRecord r)
+    : Job(r.status.id, r.status.status), model_(r.status.model), scene_(std::move(r.scene)),
+      live_(r.live), output_step_(r.output_step), st_(r.status), columns_(std::move(r.columns)),
+      rows_(std::move(r.rows)) {
   started_ = true;
   if (!isFinal(r.status.status)) {
     st_.status = JobStatus::interrupted;
@@ -190,9 +191,10 @@ RunManager::RunManager(const RunLimits& limits, std::shared_ptr<ResultsStore> re
 void RunManager::recover() {
   std::map<std::string, std::shared_ptr<Run>> by_id;
   std::vector<std::shared_ptr<Job>> jobs;
-  for (const RunRecord& r : results_->takeRuns()) {
-    auto run = std::shared_ptr<Run>(new Run(r));
-    if (!isFinal(r.status.status)) results_->save(run->record(Run::Keep::all));
+  for (RunRecord& r : results_->takeRuns()) {
+    const bool final = isFinal(r.status.status);
+    auto run = std::shared_ptr<Run>(new Run(std::move(r)));
+    if (!final) results_->save(run->record(Run::Keep::all));
     by_id[run->id()] = run;
     jobs.push_back(run);
   }

@@ -110,7 +110,7 @@ class Run final : public Job {
   friend class RunManager;
   explicit Run(std::string id);
   // A recorded run (final; one recorded before it ended is interrupted).
-  explicit Run(const RunRecord& recovered);
+  explicit Run(RunRecord recovered);
 
   std::string model_, scene_;
   bool live_ = false;
