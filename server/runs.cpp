@@ -27,7 +27,8 @@ Run::Run(RunRecord r)
 
 void Run::changed() {
   ++version_;
-  if (state() == JobStatus::running) started_ = true;
+  // A cancel asked of a running run changes nothing to record yet.
+  if (state() == JobStatus::running && started_.exchange(true)) return;
   if (on_change_) on_change_(*this);
 }
 

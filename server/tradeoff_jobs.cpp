@@ -55,7 +55,10 @@ void TradeoffJob::changed() {
   const JobStatus s = state();
   {
     std::lock_guard<std::mutex> lock(m_);
-    if (s == JobStatus::running) started_ = true;
+    if (s == JobStatus::running) {
+      if (started_) return;  // a cancel asked of it changes nothing to record yet
+      started_ = true;
+    }
     // One that never started and was stopped by the shutdown leaves nothing to keep.
     if (isFinal(s) && !started_ && interrupted()) return;
   }

@@ -206,9 +206,12 @@ TEST(Cli, ModesPrintsTheKeptFrequencies) {
 TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
   // A real `flexmbd serve` on an ephemeral port: the URL on standard output, the models API
   // answering, and a clean exit 0 on SIGTERM.
-  const std::string out = tempPath("serve_out.txt"), pidfile = tempPath("serve.pid");
-  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 --models " + kModels + " >" + out +
-               " 2>&1 & echo $! >" + pidfile)
+  // Its results folder its own (the default is next to the models folder).
+  const std::string out = tempPath("serve_out.txt"), pidfile = tempPath("serve.pid"),
+                    results = tempPath("serve_results");
+  std::system(("rm -rf " + results).c_str());
+  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 --models " + kModels +
+               " --results " + results + " >" + out + " 2>&1 & echo $! >" + pidfile)
                   .c_str());
   std::string text;
   for (int i = 0; i < 100 && text.find("http://") == std::string::npos; ++i) {
@@ -245,6 +248,8 @@ TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
   };
   for (int i = 0; i < 40 && alive(); ++i) usleep(50000);
   EXPECT_FALSE(alive()) << "still running";
+  // The run it stopped is recorded as interrupted (docs/server.md, "Results folder").
+  EXPECT_NE(slurp(results + "/r1.run").find(R"("status":"interrupted")"), std::string::npos);
 }
 
 }  // namespace

@@ -13,8 +13,10 @@ export const binary = join(root, 'build/flexmbd');
 export async function startServer() {
   const models = mkdtempSync(join(tmpdir(), 'flexmbd-web-'));
   cpSync(join(root, 'models'), models, { recursive: true });
+  // Results in memory only: every test starts from no runs (docs/server.md, "Results folder").
   const child = spawn(binary, ['serve', '--port', '0', '--ws-port', '0', '--models', models,
-                               '--web', join(root, 'web')], { stdio: ['ignore', 'pipe', 'pipe'] });
+                               '--web', join(root, 'web'), '--no-results'],
+                      { stdio: ['ignore', 'pipe', 'pipe'] });
   let out = '';
   const url = await new Promise((res, rej) => {
     const timer = setTimeout(() => rej(new Error('no URL from flexmbd serve: ' + out)), 20000);

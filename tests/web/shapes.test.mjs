@@ -309,7 +309,7 @@ const model = {
 function startServer(binary, modelsDir) {
   return new Promise((resolve, reject) => {
     const child = spawn(binary, ['serve', '--port', '0', '--ws-port', '0', '--models', modelsDir,
-                                 '--web', path.join(root, 'web')],
+                                 '--web', path.join(root, 'web'), '--no-results'],
                         { stdio: ['ignore', 'pipe', 'pipe'] });
     let stderr = '';
     child.stderr.on('data', (d) => { stderr += d; });
