@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -23,6 +24,7 @@
 #include "model_loader.h"
 #include "model_store.h"
 #include "rest.h"
+#include "results_store.h"
 #include "simulation.h"
 #include "stream.h"
 #include "util/stop.h"
@@ -237,8 +239,14 @@ constexpr auto kStopDeadline = std::chrono::milliseconds(1500);
 
 int serve(const std::vector<std::string>& args) {
   server::ServerOptions o;
+  bool results_given = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (a == "--no-results") {
+      o.results.clear();
+      results_given = true;
+      continue;
+    }
     if (i + 1 >= args.size()) throw UsageError("missing value after " + a);
     const std::string& v = args[++i];
     try {
@@ -256,6 +264,8 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--max-run-cpu-seconds") o.runs.max_run_cpu_s = nonNegative(a, std::stod(v));
       else if (a == "--token") o.token = v.empty() ? throw std::invalid_argument(a) : v;
       else if (a == "--max-requests-per-client") o.max_requests_per_client = std::stoul(v);
+      else if (a == "--results") o.results = v, results_given = true;
+      else if (a == "--results-quota-mb") o.results_quota_bytes = std::stoull(v) << 20;
       else throw UsageError("unknown option " + a);
     } catch (const std::logic_error&) {
       throw UsageError("bad value '" + v + "' for " + a);
@@ -292,7 +302,17 @@ int serve(const std::vector<std::string>& args) {
     std::cerr << "flexmbd serve: no model '" << o.default_model << "' in " << o.models << "\n";
     return 2;
   }
-  server::RunManager runs(o.runs);
+  // Results: --results DIR, else a `results` folder next to the models folder.
+  if (!results_given)
+    o.results = (std::filesystem::path(o.models) / ".." / "results").lexically_normal().string();
+  std::shared_ptr<server::ResultsStore> results;
+  try {
+    results = server::ResultsStore::open(o.results, o.results_quota_bytes);
+  } catch (const std::exception& e) {
+    std::cerr << "flexmbd serve: " << e.what() << "\n";
+    return 2;
+  }
+  server::RunManager runs(o.runs, results);
   server::StreamOptions so;
   so.bind = o.bind;
   so.port = o.ws_port;
@@ -315,6 +335,7 @@ int serve(const std::vector<std::string>& args) {
   }
   std::cout << "flexmbd serve: http://" << o.bind << ":" << port << "/ (default model: "
             << (o.default_model.empty() ? "none" : o.default_model) << ", models: " << o.models
+            << ", results: " << (o.results.empty() ? "in memory only" : o.results)
             << ", stream: ws://" << o.bind << ":" << ws_port << "/stream, " << runs.workers()
             << " workers)" << std::endl;
   if (generated)

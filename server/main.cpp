@@ -32,7 +32,8 @@ void usage() {
                "  flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]\n"
                "                [--web DIR] [--default-model NAME] [--workers N] [--max-queued N]\n"
                "                [--max-clients N] [--max-model-gb G] [--max-run-seconds S]\n"
-               "                [--max-run-cpu-seconds S] [--token T] [--max-requests-per-client N]\n";
+               "                [--max-run-cpu-seconds S] [--token T] [--max-requests-per-client N]\n"
+               "                [--results DIR | --no-results] [--results-quota-mb N]\n";
 }
 
 }  // namespace

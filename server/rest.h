@@ -6,6 +6,7 @@
 // message: the server never crashes on a request.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,10 @@ struct ServerOptions {
   // Required on /api/ requests when not empty (access.h; `serve` sets one beyond loopback).
   std::string token;
   std::size_t max_requests_per_client = 8;  // in flight per client address; more get 429
+  // The results folder (results_store.h): "" keeps results in memory only. `flexmbd serve`
+  // defaults to a `results` folder next to the models folder.
+  std::string results;
+  std::uint64_t results_quota_bytes = std::uint64_t(1024) << 20;
 };
 
 class RestServer {

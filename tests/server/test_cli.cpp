@@ -212,10 +212,12 @@ struct Served {
   int port = -1;
 };
 
-Served startServe(const std::string& models, const std::string& tag) {
+// `results`: its results folder ("": none, --no-results).
+Served startServe(const std::string& models, const std::string& tag, const std::string& results) {
   const std::string out = tempPath(tag + "_out.txt"), pidfile = tempPath(tag + ".pid");
-  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 --models " + models + " >" + out +
-               " 2>&1 & echo $! >" + pidfile)
+  const std::string keep = results.empty() ? " --no-results" : " --results " + results;
+  std::system((std::string(FLEXMBD_BINARY) + " serve --port 0 --ws-port 0 --models " + models + keep +
+               " >" + out + " 2>&1 & echo $! >" + pidfile)
                   .c_str());
   Served s;
   for (int i = 0; i < 100 && s.text.find("http://") == std::string::npos; ++i) {
@@ -244,7 +246,10 @@ bool stopsWithin(const std::string& pid, double seconds) {
 TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
   // A real `flexmbd serve` on an ephemeral port: the URL on standard output, the models API
   // answering, and a clean exit 0 on SIGTERM.
-  const Served s = startServe(kModels, "serve");
+  // Its results folder its own (the default is next to the models folder).
+  const std::string results = tempPath("serve_results");
+  std::system(("rm -rf " + results).c_str());
+  const Served s = startServe(kModels, "serve", results);
   ASSERT_GT(s.port, 0) << s.text;
   httplib::Client client("127.0.0.1", s.port);
   const auto r = client.Get("/api/models");
@@ -265,6 +270,8 @@ TEST(Cli, ServeListensPrintsTheUrlAndStopsOnSigterm) {
   }
   EXPECT_TRUE(running);
   EXPECT_TRUE(stopsWithin(s.pid, 2.0)) << "still running";
+  // The run it stopped is recorded as interrupted (docs/server.md, "Results folder").
+  EXPECT_NE(slurp(results + "/r1.run").find(R"("status":"interrupted")"), std::string::npos);
 }
 
 TEST(Cli, ServeStopsWithinTwoSecondsOfSigtermWhileARequestIsValidatingAHugeModel) {
@@ -273,7 +280,7 @@ TEST(Cli, ServeStopsWithinTwoSecondsOfSigtermWhileARequestIsValidatingAHugeModel
   // stops within 2 s (the issue's bound) and writes nothing.
   const std::string models = tempPath("sigterm_models");
   std::filesystem::create_directories(models);
-  const Served s = startServe(models, "sigterm");
+  const Served s = startServe(models, "sigterm", "");
   ASSERT_GT(s.port, 0) << s.text;
   std::string big = slurp(kModels + "/seed-modal-beam.json");
   const auto at = big.find("\"fe_elements\": 20");
