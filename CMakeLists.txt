@@ -23,6 +23,17 @@ foreach(lib klu umfpack cholmod amd colamd camd ccolamd btf suitesparseconfig)
   list(APPEND SUITESPARSE_LIBRARIES ${SS_${lib}})
 endforeach()
 
+# Sanitizer builds (scripts/sanitize): every target of this project compiled and linked with
+# -fsanitize=<list>, e.g. address,undefined or thread. Empty (the default) changes nothing.
+set(FLEXMBD_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread | empty")
+if(FLEXMBD_SANITIZE)
+  add_compile_options(-fsanitize=${FLEXMBD_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FLEXMBD_SANITIZE})
+  if(FLEXMBD_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/*.cpp)
 add_library(flexmbd_core STATIC ${CORE_SOURCES})
 target_include_directories(flexmbd_core PUBLIC ${PROJECT_SOURCE_DIR}/core ${SUITESPARSE_INCLUDE_DIR})

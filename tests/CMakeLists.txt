@@ -11,16 +11,35 @@ include(GoogleTest)
 # and under extremes/; tests/support holds the shared fixtures.
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER TEST_SOURCES EXCLUDE REGEX "/alloc/")
-add_executable(flexmbd_tests ${TEST_SOURCES})
-target_link_libraries(flexmbd_tests PRIVATE flexmbd_server GTest::gtest GTest::gtest_main)
-target_include_directories(flexmbd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(flexmbd_tests PRIVATE
-  FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
-  FLEXMBD_BINARY="$<TARGET_FILE:flexmbd>")
-add_dependencies(flexmbd_tests flexmbd)
-gtest_discover_tests(flexmbd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The allocation test counts every malloc (-Wl,--wrap=malloc), so it has a binary of its own.
+# One test executable from the given sources, its tests registered with ctest.
+function(flexmbd_test_executable name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE flexmbd_server GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+    FLEXMBD_BINARY="$<TARGET_FILE:flexmbd>")
+  add_dependencies(${name} flexmbd)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Under ThreadSanitizer only the tests with threads: the server's (REST, streaming, runs,
+# jobs, load, trade-off, CLI) and two threads on one model.
+if(FLEXMBD_SANITIZE MATCHES "thread")
+  set(SERVER_TEST_SOURCES ${TEST_SOURCES})
+  list(FILTER SERVER_TEST_SOURCES INCLUDE REGEX "/tests/(server/|model/test_model_data\\.cpp$)")
+  flexmbd_test_executable(flexmbd_server_tests ${SERVER_TEST_SOURCES})
+  return()
+endif()
+
+flexmbd_test_executable(flexmbd_tests ${TEST_SOURCES})
+
+# The allocation test counts every malloc (-Wl,--wrap=malloc), so it has a binary of its own;
+# a sanitizer's allocator replaces malloc, so sanitized builds have none.
+if(FLEXMBD_SANITIZE)
+  return()
+endif()
 add_executable(flexmbd_alloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/alloc/test_no_allocation.cpp)
 target_link_libraries(flexmbd_alloc_tests PRIVATE flexmbd_core GTest::gtest GTest::gtest_main
                       -Wl,--wrap=malloc)

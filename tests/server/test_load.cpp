@@ -153,7 +153,12 @@ TEST(Load, ManyRequestsAndSixteenStreamClientsLoseNothing) {
   std::printf("load: 400 requests, 42 runs, 16 stream clients (8 x 6001 + 8 x 1001 frames) in %.2f s; "
               "RSS grew by %ld kB\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(), grown);
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // Not under a sanitizer: its shadow memory and allocator caches grow RSS by hundreds of MB.
+  (void)grown;
+#else
   EXPECT_LT(grown, 200 * 1024) << grown << " kB";
+#endif
 }
 
 }  // namespace
