@@ -56,3 +56,10 @@ option(FLEXMBD_BENCH "Build benchmarks" ON)
 if(FLEXMBD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer harnesses (fuzz/, docs/testing.md): clang only, a build folder of their own
+# (scripts/fuzz).
+option(FLEXMBD_FUZZ "Build the libFuzzer harnesses" OFF)
+if(FLEXMBD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

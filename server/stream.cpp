@@ -64,6 +64,47 @@ json speedJson(double speed) { return speed > 0 ? json(speed) : json("max"); }
 
 }  // namespace
 
+bool parseControl(const std::string& text, Control& out, std::string& error) {
+  json cmd;
+  try {
+    cmd = json::parse(text);
+  } catch (const std::exception&) {
+    error = "commands are JSON: {\"cmd\": \"pause\"}";
+    return false;
+  }
+  const std::string what = cmd.is_object() && cmd.contains("cmd") && cmd["cmd"].is_string()
+                               ? cmd["cmd"].get<std::string>()
+                               : "";
+  using Cmd = Control::Cmd;
+  const std::map<std::string, Cmd> names{{"pause", Cmd::pause},     {"resume", Cmd::resume},
+                                         {"restart", Cmd::restart}, {"speed", Cmd::speed},
+                                         {"seek", Cmd::seek},       {"status", Cmd::status}};
+  const auto it = names.find(what);
+  if (it == names.end()) {
+    error = "unknown cmd '" + what + "' (pause, resume, restart, speed, seek, status)";
+    return false;
+  }
+  out.cmd = it->second;
+  if (out.cmd == Cmd::speed) {
+    double s = -1;
+    const json v = cmd.value("value", json());
+    if (!(v.is_number() && v.get<double>() >= 0 && (s = v.get<double>(), true)) &&
+        !(v.is_string() && parseSpeed(v.get<std::string>(), s))) {
+      error = "speed: value must be 'max' or a number >= 0";
+      return false;
+    }
+    out.value = s;
+  } else if (out.cmd == Cmd::seek) {
+    const json v = cmd.value("t", json());
+    if (!v.is_number()) {
+      error = "seek: t must be a number";
+      return false;
+    }
+    out.value = v.get<double>();
+  }
+  return true;
+}
+
 struct StreamServer::Impl {
   struct Client {
     std::shared_ptr<Run> run;
@@ -191,55 +232,40 @@ struct StreamServer::Impl {
     const auto it = clients.find(h);
     if (it == clients.end()) return;
     Client& c = it->second;
-    json cmd;
-    try {
-      cmd = json::parse(m->get_payload());
-    } catch (const std::exception&) {
-      return sendText(h, {{"type", "error"}, {"message", "commands are JSON: {\"cmd\": \"pause\"}"}});
-    }
-    const std::string what = cmd.is_object() && cmd.contains("cmd") && cmd["cmd"].is_string()
-                                 ? cmd["cmd"].get<std::string>()
-                                 : "";
-    if (what == "pause") {
+    Control cmd;
+    std::string error;
+    if (!parseControl(m->get_payload(), cmd, error))
+      return sendText(h, {{"type", "error"}, {"message", error}});
+    using Cmd = Control::Cmd;
+    if (cmd.cmd == Cmd::pause) {
       c.paused = true;
-    } else if (what == "resume") {
+    } else if (cmd.cmd == Cmd::resume) {
       c.paused = false;
       reanchor(c);
-    } else if (what == "restart") {
+    } else if (cmd.cmd == Cmd::restart) {
       c.cursor = 0;
       c.last_index = -1;
       c.last_t = 0.0;
       c.ended = false;
       c.paused = false;
       reanchor(c);
-    } else if (what == "speed") {
-      double s = -1;
-      const json v = cmd.value("value", json());
-      if (!(v.is_number() && v.get<double>() >= 0 && (s = v.get<double>(), true)) &&
-          !(v.is_string() && parseSpeed(v.get<std::string>(), s)))
-        return sendText(h, {{"type", "error"}, {"message", "speed: value must be 'max' or a number >= 0"}});
-      c.speed = s;
+    } else if (cmd.cmd == Cmd::speed) {
+      c.speed = cmd.value;
       reanchor(c);
-    } else if (what == "seek") {
-      const json v = cmd.value("t", json());
-      if (!v.is_number()) return sendText(h, {{"type", "error"}, {"message", "seek: t must be a number"}});
+    } else if (cmd.cmd == Cmd::seek) {
       // The first recorded frame at or after t.
       std::size_t lo = 0, hi = c.run->frameCount();
       Frame f;
       while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
-        if (c.run->frame(mid, f) && f.t < v.get<double>()) lo = mid + 1;
+        if (c.run->frame(mid, f) && f.t < cmd.value) lo = mid + 1;
         else hi = mid;
       }
       c.cursor = lo;
       c.ended = false;
       c.last_index = static_cast<long>(lo) - 1;
-      c.last_t = v.get<double>();
+      c.last_t = cmd.value;
       reanchor(c);
-    } else if (what != "status") {
-      return sendText(h, {{"type", "error"},
-                          {"message", "unknown cmd '" + what +
-                                          "' (pause, resume, restart, speed, seek, status)"}});
     }
     sendText(h, statusOf(c));
   }

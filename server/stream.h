@@ -19,6 +19,18 @@ namespace flexmbd::server {
 
 class ModelStore;
 
+// A client's command message (docs/streaming.md): {"cmd": "pause" | "resume" | "restart" |
+// "status"}, {"cmd": "speed", "value": 2 or "max"}, {"cmd": "seek", "t": 1.5}.
+struct Control {
+  enum class Cmd { pause, resume, restart, speed, seek, status };
+  Cmd cmd = Cmd::status;
+  double value = 0.0;  // speed: factor on real time (0 = as fast as the client reads); seek: t (s)
+};
+
+// Parses one text message; false with `error` (the message the client gets) when it is not a
+// command. Does not throw.
+bool parseControl(const std::string& text, Control& out, std::string& error);
+
 struct StreamOptions {
   std::string bind = "127.0.0.1";
   int port = 8081;                        // 0: any free port (tests)

@@ -27,3 +27,7 @@ target_link_libraries(flexmbd_alloc_tests PRIVATE flexmbd_core GTest::gtest GTes
 target_include_directories(flexmbd_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(flexmbd_alloc_tests PRIVATE FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 gtest_discover_tests(flexmbd_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# The fuzz harnesses' bodies (fuzz/targets.h), replayed by tests/fuzz/ on the saved inputs.
+target_sources(flexmbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
+target_include_directories(flexmbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

@@ -69,7 +69,7 @@ io::Overrides formulationSets(const spec::Model& model, const Combination& combo
   io::Overrides sets;
   for (const auto& [body, choice] : combo) {
     const auto b = std::find_if(model.bodies.begin(), model.bodies.end(),
-                                [&](const spec::Body& x) { return x.name == body; });
+                                [&name = body](const spec::Body& x) { return x.name == name; });
     if (b == model.bodies.end()) {
       issues.push_back({"plan.formulations." + body, "no beam or plate named '" + body + "'"});
       continue;

@@ -1,0 +1,31 @@
+# libFuzzer harnesses, one per input surface (targets.h). The libraries are instrumented for
+# coverage and checked by AddressSanitizer + UBSan; only the harness links libFuzzer's main.
+# Configured by scripts/fuzz (CXX=clang++, -DFLEXMBD_FUZZ=ON, tests and benchmarks off).
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "FLEXMBD_FUZZ needs clang: configure with CXX=clang++")
+endif()
+
+set(FUZZ_CHECKS address,undefined)
+set(FUZZ_LIB_FLAGS -fsanitize=fuzzer-no-link,${FUZZ_CHECKS} -fno-sanitize-recover=undefined)
+foreach(lib flexmbd_core flexmbd_server)
+  target_compile_options(${lib} PRIVATE ${FUZZ_LIB_FLAGS})
+endforeach()
+
+# The harness bodies, shared with the regression test of the normal build
+# (tests/fuzz/test_fuzz_regressions.cpp).
+add_library(flexmbd_fuzz_targets STATIC targets.cpp)
+target_include_directories(flexmbd_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flexmbd_fuzz_targets PUBLIC flexmbd_server PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(flexmbd_fuzz_targets PRIVATE ${FUZZ_LIB_FLAGS} -Wall -Wextra)
+target_compile_definitions(flexmbd_fuzz_targets PRIVATE
+  FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# fuzz_model, fuzz_modes, ...: harness.cpp with the entry point of one target.
+foreach(name model modes expression csv rest stream)
+  add_executable(fuzz_${name} harness.cpp)
+  target_compile_definitions(fuzz_${name} PRIVATE FLEXMBD_FUZZ_TARGET=${name})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,${FUZZ_CHECKS}
+                         -fno-sanitize-recover=undefined)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,${FUZZ_CHECKS})
+  target_link_libraries(fuzz_${name} PRIVATE flexmbd_fuzz_targets)
+endforeach()

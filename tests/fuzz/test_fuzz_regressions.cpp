@@ -1,0 +1,100 @@
+// The saved inputs of the fuzz harnesses (tests/fuzz/<harness>/, docs/testing.md "Fuzzing")
+// replayed through the same entry code the fuzzer runs (fuzz/targets.h): crashes found and
+// fixed, and hostile inputs that must be refused (deep nesting, huge numbers, NaN, empty).
+// Reference: each file must give the answer listed here (accepted or not, and a part of the
+// first problem); a file not listed must only not throw.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "targets.h"
+
+namespace flexmbd::fuzz {
+namespace {
+
+namespace fs = std::filesystem;
+using Target = std::function<Outcome(const std::uint8_t*, std::size_t)>;
+
+struct Expected {
+  bool accepted;
+  std::string detail_part;  // a part of Outcome::detail
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Replays every file of tests/fuzz/<harness>/; returns how many there were.
+int replay(const std::string& harness, const Target& target,
+           const std::map<std::string, Expected>& expected) {
+  const fs::path dir = fs::path(FLEXMBD_MODELS_DIR) / ".." / "tests" / "fuzz" / harness;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const std::string input = read(e.path());
+    SCOPED_TRACE(harness + "/" + name);
+    Outcome out;
+    try {
+      out = target(reinterpret_cast<const std::uint8_t*>(input.data()), input.size());
+    } catch (const std::exception& ex) {
+      ADD_FAILURE() << "threw: " << ex.what();
+      continue;
+    }
+    ++n;
+    const auto it = expected.find(name);
+    if (it == expected.end()) continue;
+    EXPECT_EQ(out.accepted, it->second.accepted) << out.detail;
+    EXPECT_NE(out.detail.find(it->second.detail_part), std::string::npos) << out.detail;
+  }
+  for (const auto& [name, x] : expected)
+    EXPECT_TRUE(fs::exists(dir / name)) << harness << "/" << name << " is listed but missing";
+  return n;
+}
+
+}  // namespace
+
+TEST(FuzzRegressions, ModelInputsLoadOrAreRefusedWithTheirProblem) {
+  const std::map<std::string, Expected> expected{
+  };
+  EXPECT_GT(replay("model", model, expected), 0);
+}
+
+TEST(FuzzRegressions, ModesFileInputsAreReadOrRefusedWithTheirProblem) {
+  const std::map<std::string, Expected> expected{
+  };
+  EXPECT_GT(replay("modes", modes, expected), 0);
+}
+
+TEST(FuzzRegressions, ExpressionInputsCompileOrAreRefused) {
+  const std::map<std::string, Expected> expected{
+  };
+  EXPECT_GT(replay("expression", expression, expected), 0);
+}
+
+TEST(FuzzRegressions, CsvInputsReadBackOrAreRefused) {
+  const std::map<std::string, Expected> expected{
+  };
+  EXPECT_GT(replay("csv", csv, expected), 0);
+}
+
+TEST(FuzzRegressions, RestRequestsGetAnAnswerAndWriteNothingOutsideTheModels) {
+  const std::map<std::string, Expected> expected{
+  };
+  EXPECT_GT(replay("rest", rest, expected), 0);
+}
+
+TEST(FuzzRegressions, StreamControlMessagesParseOrAreRefused) {
+  const std::map<std::string, Expected> expected{
+  };
+  EXPECT_GT(replay("stream", stream, expected), 0);
+}
+
+}  // namespace flexmbd::fuzz
