@@ -7,9 +7,31 @@ endif()
 
 set(FUZZ_CHECKS address,undefined)
 set(FUZZ_LIB_FLAGS -fsanitize=fuzzer-no-link,${FUZZ_CHECKS} -fno-sanitize-recover=undefined)
+
+# Every library source gets coverage and ASan. UBSan doubles the compile time of the Eigen-heavy
+# engine (ancf_beam.cpp: 14 s against 7 s with ASan alone), so by default it checks the code
+# that reads input and sizes models (readers, expressions, the loader, the size estimates, the
+# descriptors, the modes-file basis, the server), and the rest of the engine is built at -O0
+# with ASan only: the build fits CI (scripts/fuzz). FLEXMBD_FUZZ_UBSAN_ALL checks everything.
+option(FLEXMBD_FUZZ_UBSAN_ALL "UBSan and -O1 in the whole engine too (slower to build)" OFF)
 foreach(lib flexmbd_core flexmbd_server)
-  target_compile_options(${lib} PRIVATE ${FUZZ_LIB_FLAGS})
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address)
 endforeach()
+set(input_sources ${SERVER_SOURCES})
+list(APPEND input_sources ${CORE_SOURCES})
+list(FILTER input_sources INCLUDE REGEX
+     "/server/|/core/(io|math|model)/|/core/model_loader|/core/analysis/model_size|descriptor|/core/bodies/registry|/core/bodies/modal/modes_file")
+set(engine_sources ${CORE_SOURCES})
+list(REMOVE_ITEM engine_sources ${input_sources})
+set_source_files_properties(${input_sources} DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES
+                            COMPILE_OPTIONS "-fsanitize=undefined;-fno-sanitize-recover=undefined")
+if(FLEXMBD_FUZZ_UBSAN_ALL)
+  set_source_files_properties(${engine_sources} DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES
+                              COMPILE_OPTIONS "-fsanitize=undefined;-fno-sanitize-recover=undefined")
+else()
+  set_source_files_properties(${engine_sources} DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES
+                              COMPILE_OPTIONS "-O0")
+endif()
 
 # The harness bodies, shared with the regression test of the normal build
 # (tests/fuzz/test_fuzz_regressions.cpp).

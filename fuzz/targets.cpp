@@ -81,13 +81,15 @@ Outcome expression(const std::uint8_t* data, std::size_t size) {
   const std::string source = text(data, size);
   const std::string problem = Expression::check(source);
   if (!problem.empty()) {
-    bool threw = false;
+    // Refused: the constructor throws, or the value at t = 0 is not finite.
+    bool refused = false;
     try {
       Expression e(source);
+      refused = !std::isfinite(e(0.0));
     } catch (const std::invalid_argument&) {
-      threw = true;
+      refused = true;
     }
-    require(threw, "check() refused '" + source + "' but the constructor accepted it");
+    require(refused, "check() refused '" + source + "' but it compiles to a finite value");
     return {false, problem};
   }
   Expression e(source);

@@ -29,5 +29,5 @@ target_compile_definitions(flexmbd_alloc_tests PRIVATE FLEXMBD_MODELS_DIR="${PRO
 gtest_discover_tests(flexmbd_alloc_tests DISCOVERY_TIMEOUT 60)
 
 # The fuzz harnesses' bodies (fuzz/targets.h), replayed by tests/fuzz/ on the saved inputs.
+# (No include folder added: the other test sources keep their compile lines.)
 target_sources(flexmbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
-target_include_directories(flexmbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <utility>
 
 #include <muParser.h>
 
@@ -49,8 +50,14 @@ Expression::Expression(const std::string& text) : text_(text) {
 
 Expression::Expression(const Expression& other) : Expression(other.text_) {}
 
+// (There is no move assignment: `*this = Expression(...)` would call this one again.)
 Expression& Expression::operator=(const Expression& other) {
-  if (this != &other) *this = Expression(other.text_);
+  if (this == &other) return *this;
+  Expression copy(other.text_);
+  text_ = std::move(copy.text_);
+  constant_ = copy.constant_;
+  constant_value_ = copy.constant_value_;
+  impl_ = std::move(copy.impl_);
   return *this;
 }
 

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "targets.h"
+#include "../../fuzz/targets.h"
 
 namespace flexmbd::fuzz {
 namespace {
