@@ -209,10 +209,14 @@ struct LiveRest {
     fs::remove_all(root, ec);
   }
 
-  // Sends `request`, half-closes, and reads until the server closes.
+  // Sends `request` and reads the answer: until its headers and Content-Length bytes have
+  // come, the server closes, or nothing comes for 1 s (an incomplete request: httplib waits
+  // for the rest). No half-close: httplib writes no answer to a peer that has shut down.
   std::string exchange(const std::string& request) const {
     const int s = socket(AF_INET, SOCK_STREAM, 0);
     require(s >= 0, "no socket");
+    timeval wait{1, 0};
+    setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof wait);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<unsigned short>(port));
@@ -226,13 +230,23 @@ struct LiveRest {
         if (n <= 0) break;  // the server may close early (a bad request line)
         sent += static_cast<std::size_t>(n);
       }
-      shutdown(s, SHUT_WR);
       char buf[65536];
-      for (ssize_t n; (n = recv(s, buf, sizeof buf, 0)) > 0;) reply.append(buf, static_cast<std::size_t>(n));
+      for (ssize_t n; !complete(reply) && (n = recv(s, buf, sizeof buf, 0)) > 0;)
+        reply.append(buf, static_cast<std::size_t>(n));
     }
     close(s);
     require(connected, "the REST server does not accept connections");
     return reply;
+  }
+
+  // Headers and as many body bytes as Content-Length says (0 without it).
+  static bool complete(const std::string& reply) {
+    const auto end = reply.find("\r\n\r\n");
+    if (end == std::string::npos) return false;
+    std::size_t length = 0;
+    const auto at = reply.find("Content-Length: ");
+    if (at != std::string::npos && at < end) length = std::strtoul(reply.c_str() + at + 16, nullptr, 10);
+    return reply.size() >= end + 4 + length;
   }
 
   static std::string readText(const std::string& path) {
