@@ -34,6 +34,9 @@ if(FLEXMBD_SANITIZE MATCHES "thread")
 endif()
 
 flexmbd_test_executable(flexmbd_tests ${TEST_SOURCES})
+# The fuzz harnesses' bodies (fuzz/targets.h), replayed by tests/fuzz/ on the saved inputs.
+# (No include folder added: the other test sources keep their compile lines.)
+target_sources(flexmbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
 
 # The allocation test counts every malloc (-Wl,--wrap=malloc), so it has a binary of its own;
 # a sanitizer's allocator replaces malloc, so sanitized builds have none.
@@ -46,7 +49,3 @@ target_link_libraries(flexmbd_alloc_tests PRIVATE flexmbd_core GTest::gtest GTes
 target_include_directories(flexmbd_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(flexmbd_alloc_tests PRIVATE FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 gtest_discover_tests(flexmbd_alloc_tests DISCOVERY_TIMEOUT 60)
-
-# The fuzz harnesses' bodies (fuzz/targets.h), replayed by tests/fuzz/ on the saved inputs.
-# (No include folder added: the other test sources keep their compile lines.)
-target_sources(flexmbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
