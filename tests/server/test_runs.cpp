@@ -87,8 +87,11 @@ TEST(Runs, ShutdownCancelsRunningAndQueuedRunsAndRefusesNewOnes) {
   RunManager m(limits);
   const std::string longer = pendulum(1e4, 1);
   const auto running = start(m, longer), queued = start(m, longer);
-  for (int i = 0; i < 200 && running->status().status != "running"; ++i)
+  // Running, with its first row (a run stopped during its initial conditions has none: the
+  // stop reaches them too, util/stop.h).
+  for (int i = 0; i < 2000 && running->status().rows == 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(running->status().status, "running");
   // Shutdown cancels within a step: the run ends at most one status refresh (an output
   // step of 1 s, or 1000 steps of 1 ms) after the time it had reached, far short of 1e4 s,
   // and keeps its rows.
