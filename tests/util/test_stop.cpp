@@ -56,15 +56,15 @@ TEST(Stop, AWallClockLimitIsReachedWhileWaiting) {
 }
 
 TEST(Stop, ACpuLimitCountsTheThreadsCpuTimeNotWaiting) {
+  const double cpu0 = threadCpuSeconds();  // before the scope: it counts from its construction
   StopScope scope(nullptr, StopLimits{0.0, 0.05});
   // Sleeping uses no CPU time: 0.1 s asleep is not over a 0.05 s CPU limit.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(scope.check(), StopReason::none);
-  const double cpu0 = threadCpuSeconds();
   EXPECT_EQ(spinUntilStopped(scope, 30.0), StopReason::cpu_limit);
   // Reported once the thread has used the limit, and not long after (the check is exact
   // whenever the CPU clock is read; it is read no later than when the limit can be reached).
-  EXPECT_GE(threadCpuSeconds() - cpu0, 0.05 - 1e-3);
+  EXPECT_GE(threadCpuSeconds() - cpu0, 0.05);
   EXPECT_NE(scope.describe(StopReason::cpu_limit).find("CPU-time limit of 0.05 s"),
             std::string::npos);
 }
