@@ -1,5 +1,7 @@
 #include "jobs.h"
 
+#include "util/stop.h"
+
 #include <algorithm>
 #include <ostream>
 
@@ -84,6 +86,9 @@ void Job::run() {
   if (!isFinal(end)) end = JobStatus::failed;
   {
     std::lock_guard<std::mutex> lock(m_);
+    // Stopped by the process-wide shutdown (util/stop.h) before the queue's interrupt()
+    // reached it, and no client asked: the server interrupted it.
+    if (end == JobStatus::cancelled && !cancel_ && shutdownRequested()) interrupted_ = true;
     state_ = end;
   }
   changed();

@@ -5,9 +5,12 @@
 // adopted from the results folder. Reference: docs/server.md, "Jobs".
 #include "jobs.h"
 
+#include "util/stop.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <sstream>
 #include <thread>
 
@@ -194,6 +197,43 @@ TEST(Jobs, ShutdownInterruptsWhatRunsButAClientsCancelStaysTheirs) {
   EXPECT_EQ(b->state(), JobStatus::cancelled);
   EXPECT_TRUE(a->interrupted());
   EXPECT_FALSE(b->interrupted());
+}
+
+// Stops when its thread's checks say so (util/stop.h), as a run does.
+class CheckingJob final : public Job {
+ public:
+  using Job::Job;
+  std::size_t bytes() const override { return 10; }
+
+ protected:
+  JobStatus execute(const std::atomic<bool>& cancel) override {
+    StopScope scope(&cancel);
+    while (stopRequested() == StopReason::none) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return JobStatus::cancelled;
+  }
+};
+
+TEST(JobsDeathTest, AJobTheProcessWideShutdownStopsBeforeTheQueuesInterruptIsInterrupted) {
+  // serve's SIGTERM: requestShutdown() first (every check sees it), the queue's shutdown
+  // after. A job that stops in between is the server's doing, not a client's cancel: it
+  // is interrupted (seen in CI as a run recorded "cancelled"). In a child process: the
+  // shutdown is process-wide and for good.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        JobQueue q("jobs", "j", QueueLimits{}, std::make_unique<LocalPool>(1));
+        const auto a = std::make_shared<CheckingJob>(q.newId());
+        q.submit({a});
+        for (int i = 0; i < 5000 && a->state() != JobStatus::running; ++i)
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        requestShutdown();
+        for (int i = 0; i < 5000 && !isFinal(a->state()); ++i)
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const bool ok = a->state() == JobStatus::cancelled && a->interrupted();
+        q.shutdown();
+        std::_Exit(ok ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 TEST(Jobs, AdoptedJobsAreListedInTheirFinalStateAndNewIdsContinueAfterThem) {
