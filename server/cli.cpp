@@ -26,6 +26,7 @@
 #include "rest.h"
 #include "results_store.h"
 #include "simulation.h"
+#include "slurm.h"
 #include "stream.h"
 #include "util/stop.h"
 
@@ -36,6 +37,7 @@ namespace {
 struct Loaded {
   std::unique_ptr<Simulation> sim;
   spec::Model model;
+  std::string problem;  // the first problem, when it did not load
 };
 
 // Reads, parses, overrides and compiles MODEL; prints every problem as "FILE: path: message".
@@ -56,7 +58,21 @@ bool load(const std::string& file, const std::vector<std::pair<std::string, std:
   }
   for (const auto& i : issues)
     std::cerr << file << ": " << (i.path.empty() ? "" : i.path + ": ") << i.message << "\n";
+  if (!issues.empty())
+    out.problem = (issues.front().path.empty() ? "" : issues.front().path + ": ") + issues.front().message;
   return issues.empty();
+}
+
+// Writes `text` to `file` through FILE.part and a rename: a reader never sees half of it.
+bool writeAtomically(const std::string& file, const std::string& text) {
+  const std::string part = file + ".part";
+  {
+    std::ofstream f(part, std::ios::trunc);
+    if (!(f << text) || !f.flush()) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(part, file, ec);
+  return !ec;
 }
 
 std::string jsonString(const std::string& s) {
@@ -80,6 +96,11 @@ std::string summary(const RunResult& r) {
     << ",\"newton_iterations\":" << r.stats.newton_iterations
     << ",\"factorizations\":" << r.stats.factorizations;
   if (!r.error.empty()) s << ",\"error\":" << jsonString(r.error);
+  if (!r.warnings.empty()) {
+    s << ",\"warnings\":[";
+    for (size_t k = 0; k < r.warnings.size(); ++k) s << (k ? "," : "") << jsonString(r.warnings[k]);
+    s << "]";
+  }
   s << "}";
   return s.str();
 }
@@ -111,7 +132,7 @@ double positiveNumber(const std::string& option, const std::string& text) {
 }
 
 int run(const std::vector<std::string>& args) {
-  std::string file, out;
+  std::string file, out, summary_file;
   bool quiet = false;
   std::vector<std::pair<std::string, std::string>> sets;
   SizeLimits limits;  // the default; --max-model-gb accepts larger models
@@ -120,6 +141,7 @@ int run(const std::vector<std::string>& args) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--out") out = value(i);
+    else if (a == "--summary") summary_file = value(i);
     else if (a == "--quiet") quiet = true;
     else if (a == "--t-end") sets.emplace_back("solver.t_end", value(i));
     else if (a == "--integrator") sets.emplace_back("solver.integrator", value(i));
@@ -133,13 +155,22 @@ int run(const std::vector<std::string>& args) {
   }
   if (file.empty()) throw UsageError("missing MODEL.json");
 
+  if (!summary_file.empty() && out.empty()) throw UsageError("--summary needs --out");
   Loaded m;
-  if (!load(file, sets, m, limits)) return 2;
+  if (!load(file, sets, m, limits)) {
+    if (!summary_file.empty())
+      writeAtomically(summary_file, "{\"status\":\"invalid\",\"exit_code\":2,\"error\":" +
+                                        jsonString(m.problem) + "}\n");
+    return 2;
+  }
 
-  // Output: the file named by --out, else standard output.
+  // Output: the file named by --out, else standard output. With --summary, both files are
+  // written through FILE.part and a rename, the summary last: a task killed half-way leaves
+  // no file that looks complete (docs/slurm.md).
+  const std::string csv_file = summary_file.empty() ? out : out + ".part";
   std::ofstream fout;
   if (!out.empty()) {
-    fout.open(out, std::ios::trunc);
+    fout.open(csv_file, std::ios::trunc);
     if (!fout) {
       std::cerr << "flexmbd run: cannot write " << out << "\n";
       return 1;
@@ -173,7 +204,20 @@ int run(const std::vector<std::string>& args) {
   if (r.status != "ok") std::cerr << "flexmbd run: simulation failed " << r.error << "\n";
   if (!quiet) std::cerr << rows << " rows written to " << (out.empty() ? "stdout" : out) << "\n";
   std::cerr << summary(r) << std::endl;
-  return r.status == "ok" ? 0 : 3;
+  const int code = r.status == "ok" ? 0 : 3;
+  if (!summary_file.empty()) {
+    fout.close();
+    std::error_code ec;
+    std::filesystem::rename(csv_file, out, ec);
+    std::string line = summary(r);
+    line.insert(line.size() - 1, ",\"exit_code\":" + std::to_string(code) + ",\"rows\":" +
+                                     std::to_string(rows));
+    if (ec || !fout || !writeAtomically(summary_file, line + "\n")) {
+      std::cerr << "flexmbd run: cannot write " << (ec ? out : summary_file) << "\n";
+      return 1;
+    }
+  }
+  return code;
 }
 
 int check(const std::vector<std::string>& args) {
@@ -239,9 +283,11 @@ constexpr auto kStopDeadline = std::chrono::milliseconds(1500);
 
 int serve(const std::vector<std::string>& args) {
   server::ServerOptions o;
-  bool results_given = false;
+  server::SlurmOptions slurm;
+  bool results_given = false, slurm_given = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (slurmOption(args, i, slurm, slurm_given)) continue;
     if (a == "--no-results") {
       o.results.clear();
       results_given = true;
@@ -266,6 +312,7 @@ int serve(const std::vector<std::string>& args) {
       else if (a == "--max-requests-per-client") o.max_requests_per_client = std::stoul(v);
       else if (a == "--results") o.results = v, results_given = true;
       else if (a == "--results-quota-mb") o.results_quota_bytes = std::stoull(v) << 20;
+      else if (a == "--executor") o.executor = v == "local" || v == "slurm" ? v : throw std::invalid_argument(a);
       else throw UsageError("unknown option " + a);
     } catch (const std::logic_error&) {
       throw UsageError("bad value '" + v + "' for " + a);
@@ -313,6 +360,18 @@ int serve(const std::vector<std::string>& args) {
     return 2;
   }
   server::RunManager runs(o.runs, results);
+  // Slurm: --executor slurm makes it the default of batches and trade-offs; --spool alone
+  // lets requests ask for it. The spool's unfinished batches are taken up.
+  if (o.executor == "slurm" && slurm.spool.empty()) throw UsageError("--executor slurm needs --spool DIR");
+  if (o.executor == "slurm" || slurm_given) {
+    if (slurm.spool.empty()) throw UsageError("Slurm options need --spool DIR");
+    try {
+      runs.useSlurm(std::make_shared<server::SlurmExecutor>(slurm));
+    } catch (const std::exception& e) {
+      std::cerr << "flexmbd serve: " << e.what() << "\n";
+      return 2;
+    }
+  }
   server::StreamOptions so;
   so.bind = o.bind;
   so.port = o.ws_port;
@@ -337,7 +396,8 @@ int serve(const std::vector<std::string>& args) {
             << (o.default_model.empty() ? "none" : o.default_model) << ", models: " << o.models
             << ", results: " << (o.results.empty() ? "in memory only" : o.results)
             << ", stream: ws://" << o.bind << ":" << ws_port << "/stream, " << runs.workers()
-            << " workers)" << std::endl;
+            << " workers" << (runs.slurm() ? ", batches on Slurm by " + o.executor + " default, spool: " + runs.slurm()->spool().dir() : std::string())
+            << ")" << std::endl;
   if (generated)
     std::cerr << "flexmbd serve: " << o.bind << " is not loopback: every request needs the access "
               << "token; open " << server::pageUrl(o.bind, port, o.token) << std::endl;

@@ -27,6 +27,21 @@ int modes(const std::vector<std::string>& args);
 // Exit: 0 done, 1 bad usage or an output that cannot be written, 2 invalid model or plan,
 // 3 the reference run failed.
 int tradeoff(const std::vector<std::string>& args);
+// flexmbd batch PLAN.json [--executor local|slurm] [--models DIR] [--out TABLE.csv]
+//   [--json TABLE.json] [--workers N] [Slurm options] [--quiet]: the plan POST /api/batch takes,
+// run to its end; the table GET /api/batch/{id} returns. Exit: 0 every run done, 1 bad usage,
+// 2 invalid plan, 3 a run did not end done.
+int batch(const std::vector<std::string>& args);
+// The Slurm options of batch and serve (docs/slurm.md): --spool DIR, --slurm-binary PATH,
+// --partition P, --account A, --time-limit T, --throttle K, --sbatch-arg ARG (repeatable),
+// --retries N, --spool-quota-mb N, --poll-seconds S. False when args[i] is none of them; `given`
+// turns true when it is one.
+}  // namespace flexmbd::cli
+namespace flexmbd::server {
+struct SlurmOptions;
+}
+namespace flexmbd::cli {
+bool slurmOption(const std::vector<std::string>& args, size_t& i, server::SlurmOptions& o, bool& given);
 // flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR] [--web DIR]
 int serve(const std::vector<std::string>& args);
 

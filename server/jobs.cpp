@@ -70,28 +70,66 @@ bool Job::interrupt() {
   return cancel();
 }
 
-void Job::run() {
+bool Job::begin() {
   {
     std::lock_guard<std::mutex> lock(m_);
-    if (state_ != JobStatus::queued) return;  // cancelled while it waited
+    if (state_ != JobStatus::queued) return false;  // cancelled while it waited
     state_ = JobStatus::running;
   }
   changed();
-  JobStatus end = JobStatus::failed;
-  try {
-    end = execute(cancel_);
-  } catch (const std::exception&) {  // a job records its own errors; this is the last guard
-    end = JobStatus::failed;
-  }
+  return true;
+}
+
+bool Job::finish(JobStatus end) {
   if (!isFinal(end)) end = JobStatus::failed;
   {
     std::lock_guard<std::mutex> lock(m_);
+    if (isFinal(state_)) return false;
     // Stopped by the process-wide shutdown (util/stop.h) before the queue's interrupt()
     // reached it, and no client asked: the server interrupted it.
     if (end == JobStatus::cancelled && !cancel_ && shutdownRequested()) interrupted_ = true;
     state_ = end;
   }
   changed();
+  return true;
+}
+
+void Job::run() {
+  if (!begin()) return;
+  JobStatus end = JobStatus::failed;
+  try {
+    end = execute(cancel_);
+  } catch (const std::exception&) {  // a job records its own errors; this is the last guard
+    end = JobStatus::failed;
+  }
+  finish(end);
+}
+
+JobStatus Job::absorb(const TaskOutcome& outcome) {
+  return outcome.status == "ok" ? JobStatus::done
+         : outcome.status == "cancelled" ? JobStatus::cancelled
+                                         : JobStatus::failed;
+}
+
+void Job::endTask(const TaskOutcome& outcome) {
+  if (finished()) return;
+  JobStatus end = JobStatus::failed;
+  try {
+    end = absorb(outcome);
+  } catch (const std::exception&) {
+    end = JobStatus::failed;
+  }
+  finish(end);
+}
+
+TaskInfo Job::task() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return task_;
+}
+
+void Job::setTask(const TaskInfo& info) {
+  std::lock_guard<std::mutex> lock(m_);
+  task_ = info;
 }
 
 // ---- LocalPool ------------------------------------------------------------------------------
@@ -103,13 +141,14 @@ LocalPool::LocalPool(int threads) {
 
 LocalPool::~LocalPool() { stop(); }
 
-void LocalPool::start(std::shared_ptr<Job> job, std::function<void()> ended) {
+void LocalPool::start(const std::vector<std::shared_ptr<Job>>& jobs, const std::string&,
+                      std::function<void()> ended) {
   {
     std::lock_guard<std::mutex> lock(m_);
     if (stopping_) return;
-    pending_.emplace_back(std::move(job), std::move(ended));
+    for (const auto& job : jobs) pending_.emplace_back(job, ended);
   }
-  cv_.notify_one();
+  cv_.notify_all();
 }
 
 void LocalPool::work() {
@@ -145,7 +184,12 @@ void LocalPool::stop() {
 JobQueue::JobQueue(std::string noun, std::string id_prefix, const QueueLimits& limits,
                    std::unique_ptr<Executor> executor)
     : noun_(std::move(noun)), prefix_(std::move(id_prefix)), limits_(limits),
-      executor_(std::move(executor)) {}
+      executors_{{"local", std::shared_ptr<Executor>(std::move(executor))}} {}
+
+void JobQueue::addExecutor(const std::string& name, std::shared_ptr<Executor> executor) {
+  std::lock_guard<std::mutex> lock(m_);
+  executors_[name] = std::move(executor);
+}
 
 JobQueue::~JobQueue() { shutdown(); }
 
@@ -154,8 +198,11 @@ std::string JobQueue::newId() {
   return prefix_ + std::to_string(next_id_++);
 }
 
-void JobQueue::submit(const std::vector<std::shared_ptr<Job>>& jobs) {
+void JobQueue::submit(const std::vector<std::shared_ptr<Job>>& jobs, const std::string& executor,
+                      const std::string& group) {
   std::lock_guard<std::mutex> lock(m_);
+  const auto ex = executors_.find(executor);
+  if (ex == executors_.end()) throw std::invalid_argument("no executor '" + executor + "'");
   if (stopping_) throw JobRefused(503, "the server is shutting down");
   const std::size_t queued = static_cast<std::size_t>(std::count_if(
       jobs_.begin(), jobs_.end(), [](const auto& kv) { return kv.second->state() == JobStatus::queued; }));
@@ -170,11 +217,37 @@ void JobQueue::submit(const std::vector<std::shared_ptr<Job>>& jobs) {
   }
   forgetOld();
   // In order, under the lock: jobs of concurrent submissions do not interleave.
-  for (const auto& j : jobs)
-    executor_->start(j, [this] {
-      std::lock_guard<std::mutex> ended(m_);
-      forgetOld();
-    });
+  ex->second->start(jobs, group, [this] {
+    std::lock_guard<std::mutex> ended(m_);
+    forgetOld();
+  });
+}
+
+void JobQueue::resume(const std::vector<std::shared_ptr<Job>>& jobs, const std::string& executor,
+                      const std::string& group) {
+  std::shared_ptr<Executor> ex;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    for (const auto& j : jobs) {
+      reserveLocked(j->id());
+      if (jobs_.count(j->id())) continue;
+      jobs_[j->id()] = j;
+      order_.push_back(j->id());
+    }
+    const auto it = executors_.find(executor);
+    if (it != executors_.end() && !stopping_) ex = it->second;
+  }
+  const auto ended = [this] {
+    std::lock_guard<std::mutex> lock(m_);
+    forgetOld();
+  };
+  if (ex && ex->resume(jobs, group, ended)) return;
+  TaskOutcome lost;
+  lost.error = "interrupted: the server stopped and its " + executor + " executor cannot take the run up";
+  for (const auto& j : jobs) {
+    j->interrupt();
+    j->endTask(lost);
+  }
 }
 
 void JobQueue::forgetOld() {
@@ -245,7 +318,7 @@ void JobQueue::shutdown() {
     for (const auto& kv : jobs_) all.push_back(kv.second);
   }
   for (const auto& j : all) j->interrupt();
-  executor_->stop();  // without m_: a worker's `ended` takes it
+  for (const auto& [name, ex] : executors_) ex->stop();  // without m_: a worker's `ended` takes it
 }
 
 }  // namespace flexmbd::server

@@ -5,6 +5,7 @@
 //   flexmbd modes MODEL.json BODY
 //   flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H,...] [--formulation BODY=F,...]
 //                    [--tolerance TOL] [--out TABLE.csv] [--svg PLOT.svg] ... (docs/tradeoff.md)
+//   flexmbd batch PLAN.json [--executor local|slurm] [--spool DIR] ... (docs/slurm.md)
 //   flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]
 // Exit status: 0 done, 1 bad usage, 2 invalid model, 3 simulation failed.
 #include <cstdio>
@@ -29,11 +30,16 @@ void usage() {
                "                   --reference-step H | --reference-rtol R] [--plan PLAN.json]\n"
                "                   [--set PATH=VALUE]... [--t-end T] [--repeat N]\n"
                "                   [--out TABLE.csv] [--json REPORT.json] [--svg PLOT.svg] [--quiet]\n"
+               "  flexmbd batch PLAN.json [--executor local|slurm] [--models DIR] [--out TABLE.csv]\n"
+               "                [--json TABLE.json] [--workers N] [--spool DIR] [--partition P]\n"
+               "                [--account A] [--time-limit T] [--throttle K] [--sbatch-arg ARG]...\n"
+               "                [--retries N] [--slurm-binary PATH] [--spool-quota-mb N] [--quiet]\n"
                "  flexmbd serve [--port 8080] [--ws-port 8081] [--bind 127.0.0.1] [--models DIR]\n"
                "                [--web DIR] [--default-model NAME] [--workers N] [--max-queued N]\n"
                "                [--max-clients N] [--max-model-gb G] [--max-run-seconds S]\n"
                "                [--max-run-cpu-seconds S] [--token T] [--max-requests-per-client N]\n"
-               "                [--results DIR | --no-results] [--results-quota-mb N]\n";
+               "                [--results DIR | --no-results] [--results-quota-mb N]\n"
+               "                [--executor local|slurm] [--spool DIR] [Slurm options as batch]\n";
 }
 
 }  // namespace
@@ -51,6 +57,7 @@ int main(int argc, char** argv) {
     if (cmd == "modes") return flexmbd::cli::modes(args);
     if (cmd == "tradeoff") return flexmbd::cli::tradeoff(args);
     if (cmd == "serve") return flexmbd::cli::serve(args);
+    if (cmd == "batch") return flexmbd::cli::batch(args);
   } catch (const flexmbd::cli::UsageError& e) {
     std::cerr << "flexmbd " << cmd << ": " << e.what() << "\n";
     usage();

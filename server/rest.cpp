@@ -6,8 +6,7 @@
 #include "model_loader.h"
 #include "simulation.h"
 #include "tradeoff_jobs.h"
-#include "util/cartesian.h"
-
+#include "batch.h"
 #include "rest.h"
 
 #include <httplib.h>
@@ -298,39 +297,15 @@ void RestServer::Impl::access() {
 
 bool RestServer::Impl::modelText(const json& body, std::string& text, std::string& name,
                                  io::Overrides& sets, httplib::Response& res) {
-  if (!body.contains("model")) {
-    error(res, 400, "model: is required (a stored model's name or a model object)");
+  ModelRequest m;
+  RequestProblem problem;
+  if (!modelOfRequest(body, store, m, problem)) {
+    error(res, problem.status, problem.message);
     return false;
   }
-  const json& m = body["model"];
-  if (m.is_string()) {
-    name = m.get<std::string>();
-    std::string why;
-    if (!validModelName(name, why)) {
-      error(res, 400, "model: invalid model name '" + name + "': " + why);
-      return false;
-    }
-    const auto stored = store.read(name);
-    if (!stored) {
-      error(res, 404, "model: no model '" + name + "'");
-      return false;
-    }
-    text = *stored;
-  } else if (m.is_object()) {
-    text = m.dump();
-    name = m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : "inline";
-  } else {
-    error(res, 400, "model: must be a stored model's name or a model object");
-    return false;
-  }
-  if (body.contains("set")) {
-    const json& set = body["set"];
-    if (!set.is_object()) {
-      error(res, 400, "set: must be an object {\"path\": value}");
-      return false;
-    }
-    for (auto it = set.begin(); it != set.end(); ++it) sets.emplace_back(it.key(), it.value().dump());
-  }
+  text = std::move(m.text);
+  name = std::move(m.name);
+  sets = std::move(m.sets);
   return true;
 }
 
@@ -412,131 +387,37 @@ void RestServer::Impl::batchRoutes() {
   http.Post("/api/batch", [this](const httplib::Request& req, httplib::Response& res) {
     json body;
     if (!bodyObject(req, res, body)) return;
-    for (auto it = body.begin(); it != body.end(); ++it)
-      if (it.key() != "model" && it.key() != "set" && it.key() != "sweep" &&
-          it.key() != "sensors")
-        return error(res, 400, it.key() + ": unknown key (a batch takes model, set, sweep, sensors)");
-    if (!body.contains("sweep") || !body["sweep"].is_object() || body["sweep"].empty())
-      return error(res, 400, "sweep: is required, an object {\"path\": [values, ...]}");
     Batch batch;
-    std::vector<std::vector<json>> axes;
-    std::size_t count = 1;
-    for (auto it = body["sweep"].begin(); it != body["sweep"].end(); ++it) {
-      if (!it.value().is_array() || it.value().empty())
-        return error(res, 400, "sweep." + it.key() + ": must be a non-empty array of values");
-      batch.paths.push_back(it.key());
-      axes.emplace_back(it.value().begin(), it.value().end());
-      count *= axes.back().size();
-      if (count > runs.limits().max_queued)
-        return error(res, 400, "sweep: more than " + std::to_string(runs.limits().max_queued) +
-                                   " runs (the server's queue limit)");
+    RequestProblem problem;
+    if (!prepareBatch(body, store, runs, sizeLimits(), options.executor, batch, problem)) {
+      if (!problem.errors.is_null()) return reply(res, problem.status, json{{"errors", problem.errors}});
+      return error(res, problem.status, problem.message);
     }
-    std::string text, name;
-    io::Overrides sets;
-    if (!modelText(body, text, name, sets, res)) return;
-    batch.model = name;
-    if (body.contains("sensors")) {
-      const json& cols = body["sensors"];
-      if (!cols.is_array() || !std::all_of(cols.begin(), cols.end(), [](const json& c) { return c.is_string(); }))
-        return error(res, 400, "sensors: must be an array of sensor or column names");
-      for (const auto& c : cols) batch.columns.push_back(c.get<std::string>());
+    std::shared_ptr<Batch> b;
+    try {
+      b = runs.submitBatch(std::move(batch));
+    } catch (const RunRefused& e) {
+      if (e.httpStatus() == 429) res.set_header("Retry-After", "1");
+      return error(res, e.httpStatus(), e.what());
     }
-    // The model read once; each run a variant of its spec (the cartesian product, the last
-    // path varying fastest), compiled once; all valid or nothing queued.
-    const LoadedModel base = loadModel(text, options.models, sets, Compile::No, sizeLimits());
-    std::vector<std::shared_ptr<Run>> list;
-    json errors = json::array();
-    const auto combinations = cartesianProduct(axes);
-    for (std::size_t k = 0; k < combinations.size(); ++k) {
-      io::Overrides run_sets;
-      std::vector<std::string> values;
-      for (std::size_t a = 0; a < axes.size(); ++a) {
-        run_sets.emplace_back(batch.paths[a], combinations[k][a].dump());
-        values.push_back(combinations[k][a].dump());
-      }
-      std::vector<spec::Issue> issues = base.issues;
-      std::shared_ptr<Run> run;
-      if (issues.empty())
-        run = runs.prepare(loadVariant(base.spec, options.models, run_sets, Compile::Yes, sizeLimits()), name, issues);
-      for (const auto& i : issues)
-        errors.push_back({{"run", k}, {"path", i.path}, {"message", i.message}});
-      if (run) list.push_back(run);
-      batch.values.push_back(std::move(values));
-    }
-    if (!errors.empty()) return reply(res, 400, json{{"errors", errors}});
-    if (!enqueue(list, res)) return;
-    batch.runs = list;
-    const auto b = runs.addBatch(std::move(batch));
     json ids = json::array();
-    for (const auto& r : list) ids.push_back(r->id());
-    reply(res, 202, json{{"id", b->id}, {"runs", ids}});
+    for (const auto& r : b->runs) ids.push_back(r->id());
+    reply(res, 202, json{{"id", b->id}, {"runs", ids}, {"executor", b->executor}});
   });
   http.Get(R"(/api/batch/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
     const auto b = runs.findBatch(req.matches[1]);
     if (!b) return error(res, 404, "no batch '" + std::string(req.matches[1]) + "'");
-    // The chosen columns (a sensor name chooses all of its columns; all by default), over
-    // every run in order of first appearance: runs of a sweep over the formulation have
-    // different columns (modal coordinates), and a run without one leaves it empty.
-    const auto chosen = [&](const std::string& column) {
-      return b->columns.empty() ||
-             std::any_of(b->columns.begin(), b->columns.end(), [&](const std::string& n) {
-               return column == n || column.rfind(n + ".", 0) == 0;
-             });
-    };
-    std::vector<std::string> header;
-    for (const auto& run : b->runs)
-      for (const auto& c : run->columns())
-        if (chosen(c) && std::find(header.begin(), header.end(), c) == header.end())
-          header.push_back(c);
-    const bool as_csv = wantsCsv(req);
-    json rows = json::array();
-    std::ostringstream csv;
-    csv << "run";
-    for (const auto& p : b->paths) csv << "," << p;
-    csv << ",status,cpu_s,t,steps";
-    for (const auto& c : header) csv << "," << c;
-    csv << "\n";
-    for (std::size_t k = 0; k < b->runs.size(); ++k) {
-      const auto& run = b->runs[k];
-      const RunStatus st = run->status();
-      const std::vector<std::string>& columns = run->columns();
-      const std::vector<double> last = run->lastRow();
-      json values = json::object(), final_values = json::object();
-      for (std::size_t a = 0; a < b->paths.size(); ++a)
-        values[b->paths[a]] = json::parse(b->values[k][a]);
-      csv << st.id;
-      for (const auto& v : b->values[k]) csv << "," << v;
-      csv << "," << toString(st.status) << "," << io::formatNumber(st.cpu_s) << ","
-          << io::formatNumber(st.t) << "," << st.steps;
-      for (const auto& name : header) {
-        const auto at = std::find(columns.begin(), columns.end(), name);
-        const std::size_t c = static_cast<std::size_t>(at - columns.begin()) + 1;  // t first
-        const bool has = at != columns.end() && c < last.size();
-        if (at != columns.end()) final_values[name] = has ? number(last[c]) : json(nullptr);
-        csv << "," << (has ? io::formatNumber(last[c]) : "");
-      }
-      csv << "\n";
-      json row{{"run", st.id}, {"values", values}, {"status", toString(st.status)},
-               {"cpu_s", st.cpu_s}, {"t", st.t}, {"steps", st.steps},
-               {"error", st.error.empty() ? json(nullptr) : json(st.error)},
-               {"final", final_values}};
-      // The same values flat in the row too ("solver.step", "tip.z"), as in the CSV table.
-      for (auto it = values.begin(); it != values.end(); ++it) row[it.key()] = it.value();
-      for (auto it = final_values.begin(); it != final_values.end(); ++it)
-        if (!row.contains(it.key())) row[it.key()] = it.value();
-      rows.push_back(std::move(row));
-    }
-    if (as_csv) return res.set_content(csv.str(), "text/csv");
-    // A batch is done once every run has ended (interrupted when one was), else running.
-    const std::size_t finished = b->finished();
-    const bool cut = std::any_of(b->runs.begin(), b->runs.end(),
-                                 [](const auto& r) { return r->state() == JobStatus::interrupted; });
-    const JobStatus status = finished < b->runs.size() ? JobStatus::running
-                             : cut                     ? JobStatus::interrupted
-                                                       : JobStatus::done;
-    reply(res, 200, json{{"id", b->id}, {"model", b->model}, {"paths", b->paths},
-                         {"columns", header}, {"status", toString(status)}, {"finished", finished},
-                         {"count", b->runs.size()}, {"rows", rows}});
+    if (wantsCsv(req)) return res.set_content(batchCsv(*b), "text/csv");
+    reply(res, 200, batchJson(*b));
+  });
+  // Cancels every run of the batch that has not ended (on Slurm: scancel of its tasks).
+  http.Delete(R"(/api/batch/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto b = runs.findBatch(req.matches[1]);
+    if (!b) return error(res, 404, "no batch '" + std::string(req.matches[1]) + "'");
+    std::size_t requested = 0;
+    for (const auto& r : b->runs) requested += r->cancel() ? 1 : 0;
+    reply(res, 200, json{{"id", b->id}, {"cancel", requested > 0 ? "requested" : "every run had already ended"},
+                         {"runs", requested}});
   });
 }
 

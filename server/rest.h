@@ -24,6 +24,9 @@ struct ServerOptions {
   size_t max_body = 8 << 20;   // bytes
   double max_model_bytes = 4e9;  // memory a model may need (analysis/model_size.h)
   RunLimits runs;
+  // Where batches and trade-offs run unless a request says ("local" or "slurm"; slurm needs
+  // the RunManager's Slurm executor: RunManager::useSlurm).
+  std::string executor = "local";
   std::size_t max_stream_clients = 64;
   // Required on /api/ requests when not empty (access.h; `serve` sets one beyond loopback).
   std::string token;

@@ -7,6 +7,8 @@
 #include "results_store.h"
 #include "scene.h"
 #include "simulation.h"
+#include "slurm.h"
+#include "spool.h"
 #include "util/cpu_clock.h"
 
 namespace flexmbd::server {
@@ -50,9 +52,12 @@ RunRecord Run::record(Keep keep) const {
 
 RunStatus Run::status() const {
   const JobStatus state = this->state();  // first: once it is final, so is the record below
+  const bool pending = task().state == "PENDING";  // the Job's lock, before the run's
   std::lock_guard<std::mutex> lock(m_);
   RunStatus s = st_;
   s.status = state;
+  // A task its cluster has not started yet is queued there.
+  if (state == JobStatus::running && pending) s.status = JobStatus::queued;
   s.rows = columns_.empty() ? 0 : rows_.size() / (columns_.size() + 1);
   s.frames = frames_.size();
   return s;
@@ -104,6 +109,27 @@ void Run::release() {
   frames_.shrink_to_fit();
   frame_bytes_ = 0;
   latest_ = Frame{};
+}
+
+JobStatus Run::absorb(const TaskOutcome& o) {
+  std::lock_guard<std::mutex> lock(m_);
+  if (!o.columns.empty() || columns_.empty()) columns_ = o.columns;
+  rows_ = o.rows;
+  st_.t = o.t;
+  st_.steps = o.steps;
+  st_.cpu_s = o.cpu_s;
+  st_.warnings = o.warnings;
+  st_.newton_iterations = o.newton_iterations;
+  st_.factorizations = o.factorizations;
+  st_.rejected = o.rejected;
+  st_.error = o.error;
+  if (o.status == "cancelled" && st_.error.empty()) st_.error = "cancelled at t = " + std::to_string(o.t) + " s";
+  if (o.status != "ok" && o.status != "cancelled" && st_.error.empty())
+    st_.error = "the task ended " + o.status + " (exit code " + std::to_string(o.exit_code) + ")";
+  if (o.status == "failed" && o.exit_code > 0) st_.error += " (exit code " + std::to_string(o.exit_code) + ")";
+  return o.status == "ok"          ? JobStatus::done
+         : o.status == "cancelled" ? JobStatus::cancelled
+                                   : JobStatus::failed;
 }
 
 void Run::cancelledWhileQueued() {
@@ -202,7 +228,7 @@ void RunManager::recover() {
   queue_.adopt(jobs);
   std::lock_guard<std::mutex> lock(m_);
   for (const BatchRecord& r : results_->takeBatches()) {
-    auto b = std::make_shared<Batch>(Batch{r.id, r.model, r.paths, r.values, r.columns, {}});
+    auto b = std::make_shared<Batch>(Batch{r.id, r.model, "local", r.paths, r.values, r.columns, {}});
     for (const RunRecord& rr : r.runs) {
       queue_.reserve(rr.status.id);  // a run forgotten or never started keeps its id
       const auto it = by_id.find(rr.status.id);
@@ -257,7 +283,8 @@ std::shared_ptr<Run> RunManager::prepare(const std::string& text, const std::str
 }
 
 std::shared_ptr<Run> RunManager::prepare(LoadedModel loaded, const std::string& model_name,
-                                         std::vector<spec::Issue>& issues, bool live) {
+                                         std::vector<spec::Issue>& issues, bool live,
+                                         const std::optional<std::string>& task_base_dir) {
   issues = std::move(loaded.issues);
   if (!issues.empty() || !loaded.sim) return nullptr;
   const spec::Model& model = loaded.spec;
@@ -288,6 +315,7 @@ std::shared_ptr<Run> RunManager::prepare(LoadedModel loaded, const std::string& 
   run->st_.model = run->model_;
   run->st_.t_end = so.analysis == "static" ? 1.0 : so.t_end;
   run->sim_ = std::move(sim);
+  if (task_base_dir) run->task_model_ = taskModelText(model, *task_base_dir);
   if (results_) run->on_change_ = [this](const Run& r) { persist(r); };
   return run;
 }
@@ -296,13 +324,67 @@ void RunManager::enqueue(const std::vector<std::shared_ptr<Run>>& runs) {
   queue_.submit({runs.begin(), runs.end()});
 }
 
-std::shared_ptr<Batch> RunManager::addBatch(Batch batch) {
+std::shared_ptr<Batch> RunManager::submitBatch(Batch batch) {
   std::lock_guard<std::mutex> lock(m_);
-  batch.id = "b" + std::to_string(next_batch_++);
+  const std::string id = "b" + std::to_string(next_batch_);
+  const bool remote = batch.executor != "local";
+  if (remote) {
+    // Its record is the spool (written before the array is submitted), not the results folder.
+    for (const auto& run : batch.runs) run->on_change_ = nullptr;
+    if (!slurm_ || batch.executor != "slurm") throw std::invalid_argument("no executor '" + batch.executor + "'");
+    slurm_->stage(id, {batch.runs.begin(), batch.runs.end()});  // JobRefused: no room in the spool
+  }
+  try {
+    queue_.submit({batch.runs.begin(), batch.runs.end()}, batch.executor, id);
+  } catch (const std::exception&) {
+    if (remote) slurm_->unstage(id);
+    throw;
+  }
+  ++next_batch_;
+  batch.id = id;
   auto b = std::make_shared<Batch>(std::move(batch));
   keepBatch(b);
-  if (results_) recordBatch(*b);
+  if (remote) {
+    SpoolBatch sb{b->id, b->model, b->paths, b->values, b->columns, {}};
+    for (const auto& run : b->runs)
+      sb.runs.push_back({run->id(), run->model(), run->columns(), run->status().t_end});
+    try {
+      slurm_->spool().writeBatch(sb);
+    } catch (const std::exception&) {
+      // The array runs; only a restart cannot list the batch again.
+    }
+  } else if (results_) {
+    recordBatch(*b);
+  }
   return b;
+}
+
+void RunManager::useSlurm(std::shared_ptr<SlurmExecutor> slurm) {
+  slurm_ = slurm;
+  queue_.addExecutor("slurm", slurm);
+  // The spool's batches, oldest first: each again with its runs, followed to their end.
+  for (const std::string& name : slurm->spool().list()) {
+    const auto sb = slurm->spool().readBatch(name);
+    if (!sb) continue;
+    auto b = std::make_shared<Batch>(Batch{sb->id, sb->model, "slurm", sb->paths, sb->values, sb->columns, {}});
+    std::vector<std::shared_ptr<Job>> jobs;
+    for (const auto& entry : sb->runs) {
+      auto run = std::shared_ptr<Run>(new Run(entry.id));
+      run->model_ = entry.model;
+      run->columns_ = entry.columns;
+      run->st_.id = entry.id;
+      run->st_.model = entry.model;
+      run->st_.t_end = entry.t_end;
+      b->runs.push_back(run);
+      jobs.push_back(run);
+    }
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      next_batch_ = std::max(next_batch_, std::stol(sb->id.substr(1)) + 1);
+      keepBatch(b);
+    }
+    queue_.resume(jobs, "slurm", sb->id);
+  }
 }
 
 // The queue holds only runs (enqueue is its one way in).

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ class Simulation;
 namespace flexmbd::server {
 
 class ResultsStore;
+class SlurmExecutor;
 struct RunRecord;
 
 struct RunLimits {
@@ -104,11 +106,15 @@ class Run final : public Job {
   RunRecord record(Keep keep) const;
   // It has started running (then it has a record).
   bool started() const { return started_.load(); }
+  // The model file it runs on another executor (slurm.h); empty for a run of this process.
+  std::string taskModel() const override { return task_model_; }
 
  protected:
   JobStatus execute(const std::atomic<bool>& cancel) override;
   void cancelledWhileQueued() override;
   void changed() override;
+  // A task's rows and summary become the run's (a run on another executor).
+  JobStatus absorb(const TaskOutcome& outcome) override;
 
  private:
   friend class RunManager;
@@ -116,7 +122,7 @@ class Run final : public Job {
   // A recorded run (final; one recorded before it ended is interrupted).
   explicit Run(RunRecord recovered);
 
-  std::string model_, scene_;
+  std::string model_, scene_, task_model_;
   bool live_ = false;
   double output_step_ = 0.0;
   std::size_t max_frame_bytes_ = 0;
@@ -138,6 +144,7 @@ class Run final : public Job {
 // A batch: the swept paths, each run's values (JSON text) and the runs.
 struct Batch {
   std::string id, model;
+  std::string executor = "local";  // where its runs run: "local" or "slurm"
   std::vector<std::string> paths;
   std::vector<std::vector<std::string>> values;  // per run, one per path
   std::vector<std::string> columns;              // final values shown: these sensors/columns, or all
@@ -161,11 +168,22 @@ class RunManager {
                                bool live = false);
   // The same for a model already loaded and compiled (model_loader.h); its problems, if any,
   // are returned as they are.
+  // With `task_base_dir`, the run keeps its model as a file another executor can run (its
+  // modes files named from that folder).
   std::shared_ptr<Run> prepare(LoadedModel loaded, const std::string& model_name,
-                               std::vector<spec::Issue>& issues, bool live = false);
+                               std::vector<spec::Issue>& issues, bool live = false,
+                               const std::optional<std::string>& task_base_dir = std::nullopt);
   // Queues prepared runs all together, or none: throws RunRefused when they do not fit.
   void enqueue(const std::vector<std::shared_ptr<Run>>& runs);
-  std::shared_ptr<Batch> addBatch(Batch batch);
+  // Queues a batch's runs (prepared) on `batch.executor` as one submission, or none (throws
+  // RunRefused; std::invalid_argument for an executor the server does not have), and keeps
+  // the batch (its id given here).
+  std::shared_ptr<Batch> submitBatch(Batch batch);
+  bool hasExecutor(const std::string& name) const { return queue_.hasExecutor(name); }
+  // Adds the Slurm executor (before the first submission) and takes up the batches of its
+  // spool: finished ones are listed, unfinished ones followed to their end.
+  void useSlurm(std::shared_ptr<SlurmExecutor> slurm);
+  const std::shared_ptr<SlurmExecutor>& slurm() const { return slurm_; }
 
   std::shared_ptr<Run> find(const std::string& id) const;
   std::shared_ptr<Batch> findBatch(const std::string& id) const;
@@ -186,6 +204,7 @@ class RunManager {
 
   RunLimits limits_;
   std::shared_ptr<ResultsStore> results_;
+  std::shared_ptr<SlurmExecutor> slurm_;
   JobQueue queue_;
   mutable std::mutex m_;  // the batches
   long next_batch_ = 1;

@@ -169,6 +169,33 @@ TEST(Cli, FailedRunExitsThreeAndKeepsRows) {
   EXPECT_GE(std::count(text.begin(), text.end(), '\n'), 3);
 }
 
+TEST(Cli, WithASummaryFileBothOutputsAppearWholeTheSummaryLast) {
+  // docs/slurm.md: a task's CSV and JSON summary are written through FILE.part and a rename,
+  // so a reader never takes a half-written file for a finished one. The summary is the last
+  // line `run` prints on stderr, with the exit code and the row count added.
+  const std::string csv = tempPath("task.csv"), summary = tempPath("task.summary.json");
+  std::remove(csv.c_str());
+  std::remove(summary.c_str());
+  const Result ok = runCli("run " + kModels + "/pendulum.json --t-end 0.05 --out " + csv +
+                           " --summary " + summary + " --quiet");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const std::string text = slurp(summary);
+  EXPECT_NE(text.find("\"status\":\"ok\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"exit_code\":0"), std::string::npos) << text;
+  // The rows the CSV holds (header not counted), as the summary says.
+  const std::string rows = slurp(csv);
+  const long lines = std::count(rows.begin(), rows.end(), '\n') - 1;
+  EXPECT_NE(text.find("\"rows\":" + std::to_string(lines)), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(csv + ".part"));
+  EXPECT_FALSE(std::filesystem::exists(summary + ".part"));
+  // An invalid model: exit 2, and the summary says why.
+  const std::string bad = writeTemp("bad_task.json", R"({"bodies": [{"name": "b", "type": "rigid", "mass": -1}]})");
+  const Result invalid = runCli("run " + bad + " --out " + csv + " --summary " + summary);
+  EXPECT_EQ(invalid.code, 2);
+  EXPECT_NE(slurp(summary).find("\"status\":\"invalid\""), std::string::npos) << slurp(summary);
+  EXPECT_EQ(runCli("run " + kModels + "/pendulum.json --summary " + summary).code, 1);  // needs --out
+}
+
 TEST(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(runCli("").code, 1);
   EXPECT_EQ(runCli("frobnicate").code, 1);
