@@ -23,6 +23,16 @@ bool refuse(RequestProblem& p, int status, const std::string& message) {
   return false;
 }
 
+// A swept value (JSON text) as a CSV field: a string as it is (its quotes make it a quoted
+// field), anything else with a separator, a quote or a line break quoted (RFC 4180):
+// [0.1,0,0] -> "[0.1,0,0]".
+std::string csvField(const std::string& v) {
+  if (v.empty() || v.front() == '"' || v.find_first_of(",\"\r\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 // A number for JSON: non-finite values are null.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -170,7 +180,7 @@ std::string batchCsv(const Batch& b) {
     const RunStatus st = run->status();
     const std::vector<double> last = run->lastRow();
     csv << st.id;
-    for (const auto& v : b.values[k]) csv << "," << v;
+    for (const auto& v : b.values[k]) csv << "," << csvField(v);
     csv << "," << toString(st.status) << "," << io::formatNumber(st.cpu_s) << "," << io::formatNumber(st.t)
         << "," << st.steps;
     for (const auto& name : header) {

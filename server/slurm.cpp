@@ -146,7 +146,37 @@ std::string indexList(const std::vector<int>& indices) {
 }
 
 // Slurm's answer for a job it no longer lists (or never had).
-bool forgotten(const CommandResult& r) { return r.err.find("Invalid job id") != std::string::npos; }
+bool forgotten(const CommandResult& r) {
+  // squeue says it on stderr; scontrol says "Job 12_3 not found" on stdout.
+  for (const std::string* s : {&r.err, &r.out})
+    if (s->find("Invalid job id") != std::string::npos || s->find("not found") != std::string::npos) return true;
+  return false;
+}
+
+// How task `index` of array job `job` ended, from `scontrol -o show job JOB`: its own record,
+// else the array's record of the tasks never started (ArrayTaskId not a number: Slurm keeps
+// one record for them). Empty when Slurm knows neither.
+bool arrayTaskEnd(const std::string& job, int index, SlurmTaskState& out) {
+  const CommandResult r = runCommand({"scontrol", "-o", "show", "job", job}, 30);
+  if (r.exit_code != 0) {
+    out = {};
+    return forgotten(r);
+  }
+  SlurmTaskState rest;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    const auto at = line.find("ArrayTaskId=");
+    if (at == std::string::npos) continue;
+    const std::string id = line.substr(at + 12, line.find(' ', at) - at - 12);
+    if (id == std::to_string(index)) {
+      out = parseScontrol(line);
+      return true;
+    }
+    if (id.find_first_not_of("0123456789") != std::string::npos || id == "4294967294") rest = parseScontrol(line);
+  }
+  out = rest;
+  return true;
+}
 
 // squeue's tasks of the given job ids: "1234_5" -> state ("PENDING", "RUNNING", ...).
 // False when squeue could not answer (the controller is unreachable): nothing is known.
@@ -385,7 +415,11 @@ bool SlurmExecutor::poll(Array& a) {
     if (!known || ++t.unseen < 2) continue;
     const CommandResult r = runCommand({"scontrol", "-o", "show", "job", t.slurm_id}, 30);
     if (r.exit_code != 0 && !forgotten(r)) continue;
-    const SlurmTaskState st = parseScontrol(r.exit_code == 0 ? r.out : "");
+    SlurmTaskState st = parseScontrol(r.exit_code == 0 ? r.out : "");
+    const auto bar = t.slurm_id.find('_');
+    if (st.state.empty() && bar != std::string::npos &&
+        !arrayTaskEnd(t.slurm_id.substr(0, bar), std::stoi(t.slurm_id.substr(bar + 1)), st))
+      continue;
     if (st.state == "PENDING" || st.state == "RUNNING" || st.state == "CONFIGURING" ||
         st.state == "COMPLETING" || st.state == "SUSPENDED") {
       t.unseen = 0;  // squeue missed it; it still runs

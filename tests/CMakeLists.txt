@@ -10,7 +10,7 @@ include(GoogleTest)
 # Whole scenes against references are at the top (test_models.cpp, test_andrews_squeezer.cpp)
 # and under extremes/; tests/support holds the shared fixtures.
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER TEST_SOURCES EXCLUDE REGEX "/alloc/")
+list(FILTER TEST_SOURCES EXCLUDE REGEX "/(alloc|slurm)/")
 
 # One test executable from the given sources, its tests registered with ctest.
 function(flexmbd_test_executable name)
@@ -37,6 +37,20 @@ flexmbd_test_executable(flexmbd_tests ${TEST_SOURCES})
 # The fuzz harnesses' bodies (fuzz/targets.h), replayed by tests/fuzz/ on the saved inputs.
 # (No include folder added: the other test sources keep their compile lines.)
 target_sources(flexmbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
+
+# Against a real Slurm cluster (scripts/slurm-local): a binary of its own, its tests labelled
+# `slurm` (scripts/test runs them with the one-node cluster up; without one they skip, unless
+# FLEXMBD_SLURM_REQUIRED=1). Not under the sanitizers.
+if(NOT FLEXMBD_SANITIZE)
+  add_executable(flexmbd_slurm_tests ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_cluster.cpp)
+  target_link_libraries(flexmbd_slurm_tests PRIVATE flexmbd_server GTest::gtest GTest::gtest_main)
+  target_include_directories(flexmbd_slurm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(flexmbd_slurm_tests PRIVATE
+    FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+    FLEXMBD_BINARY="$<TARGET_FILE:flexmbd>")
+  add_dependencies(flexmbd_slurm_tests flexmbd)
+  gtest_discover_tests(flexmbd_slurm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slurm)
+endif()
 
 # The allocation test counts every malloc (-Wl,--wrap=malloc), so it has a binary of its own;
 # a sanitizer's allocator replaces malloc, so sanitized builds have none.
