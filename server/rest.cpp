@@ -124,7 +124,7 @@ struct RestServer::Impl {
   httplib::Server http;
   std::shared_ptr<ClientLimiter> limiter;
   Impl(const ServerOptions& o, RunManager& r)
-      : options(o), store(o.models), runs(r), tradeoffs(4, 16, r.results()),
+      : options(o), store(o.models), runs(r), tradeoffs(4, 16, r.results(), r.slurm()),
         limiter(std::make_shared<ClientLimiter>(o.max_requests_per_client)) {}
   // The size check's limits: the server's, raised by its option.
   SizeLimits sizeLimits() const { return {options.max_model_bytes, "serve --max-model-gb"}; }
@@ -431,10 +431,20 @@ void RestServer::Impl::tradeoffRoutes() {
     std::string text, name;
     io::Overrides sets;
     if (!modelText(body, text, name, sets, res)) return;
+    // Where it runs: the request's "executor", else the server's default.
+    std::string executor = options.executor;
+    if (body.contains("executor")) {
+      if (!body["executor"].is_string() || (body["executor"] != "local" && body["executor"] != "slurm"))
+        return error(res, 400, "executor: must be \"local\" or \"slurm\"");
+      executor = body["executor"].get<std::string>();
+      body.erase("executor");
+    }
+    if (executor == "slurm" && !tradeoffs.hasSlurm())
+      return error(res, 400, "executor: this server has no slurm executor (flexmbd serve --executor slurm --spool DIR)");
     TradeoffPlan plan;
     std::vector<spec::Issue> issues;
     std::shared_ptr<PreparedTradeoff> prepared;
-    if (io::readTradeoffPlan(req.body, plan, issues)) {
+    if (io::readTradeoffPlan(body.dump(), plan, issues)) {
       plan.sets = sets;  // the request's "set", applied to every run
       const LoadedModel model = loadModel(text, options.models, {}, Compile::No, sizeLimits());
       issues = model.issues;
@@ -444,13 +454,13 @@ void RestServer::Impl::tradeoffRoutes() {
     const int total = tradeoffRuns(*prepared);
     std::string id;
     try {
-      id = tradeoffs.submit(std::move(prepared), name);
+      id = tradeoffs.submit(std::move(prepared), name, executor);
     } catch (const JobRefused& e) {
       if (e.httpStatus() != 429) return error(res, e.httpStatus(), e.what());
       res.set_header("Retry-After", "5");
       return error(res, 429, "trade-offs run one at a time and the queue is full: retry later");
     }
-    reply(res, 202, json{{"id", id}, {"runs", total}});
+    reply(res, 202, json{{"id", id}, {"runs", total}, {"executor", executor}});
   });
   // GET /api/tradeoff/{id}: status and progress; the report once done (?format=csv: the table).
   http.Get(R"(/api/tradeoff/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {

@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace flexmbd::server {
 
@@ -511,6 +512,110 @@ void SlurmExecutor::stop() {
   }
   cv_.notify_all();
   if (monitor_.joinable()) monitor_.join();
+}
+
+bool SlurmExecutor::stopping() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return stopping_;
+}
+
+namespace {
+
+// One task of a trade-off's array: its model file, and what it reported.
+class ArrayTask final : public Job {
+ public:
+  ArrayTask(std::string id, std::string model) : Job(std::move(id)), model_(std::move(model)) {}
+  std::string taskModel() const override { return model_; }
+  TaskOutcome outcome() const {
+    std::lock_guard<std::mutex> lock(m_);
+    return outcome_;
+  }
+
+ protected:
+  JobStatus execute(const std::atomic<bool>&) override { return JobStatus::failed; }  // never here
+  JobStatus absorb(const TaskOutcome& o) override {
+    std::lock_guard<std::mutex> lock(m_);
+    outcome_ = o;
+    return Job::absorb(o);
+  }
+
+ private:
+  const std::string model_;
+  mutable std::mutex m_;
+  TaskOutcome outcome_;
+};
+
+TradeoffOutcome tradeoffOutcome(const TaskOutcome& o) {
+  TradeoffOutcome out;
+  out.result.status = o.status == "ok" || o.status == "cancelled" ? o.status : "failed";
+  out.result.error = o.error;
+  out.result.t = o.t;
+  out.result.cpu_s = o.cpu_s;
+  out.result.stats.steps = o.steps;
+  out.result.stats.rejected = o.rejected;
+  out.result.stats.newton_iterations = o.newton_iterations;
+  out.result.stats.factorizations = o.factorizations;
+  out.result.warnings = o.warnings;
+  out.series.columns = o.columns;
+  const std::size_t w = o.columns.size() + 1;
+  for (std::size_t i = 0; i + w <= o.rows.size(); i += w) {
+    out.series.t.push_back(o.rows[i]);
+    out.series.rows.emplace_back(o.rows.begin() + static_cast<long>(i + 1), o.rows.begin() + static_cast<long>(i + w));
+  }
+  return out;
+}
+
+}  // namespace
+
+TradeoffRunner SlurmExecutor::tradeoffRunner(const std::string& group) {
+  auto serial = std::make_shared<std::atomic<int>>(0);
+  return [this, group, serial](const std::vector<TradeoffTask>& tasks, int repeat,
+                               const std::atomic<bool>* cancel) {
+    repeat = std::max(1, repeat);
+    const std::string name = group + "-" + std::to_string(++*serial);
+    std::vector<std::shared_ptr<ArrayTask>> runs;
+    std::vector<std::shared_ptr<Job>> jobs;
+    for (std::size_t k = 0; k < tasks.size(); ++k)
+      for (int r = 0; r < repeat; ++r) {
+        runs.push_back(std::make_shared<ArrayTask>(name + "." + std::to_string(jobs.size()),
+                                                   taskModelText(*tasks[k].model, tasks[k].base_dir)));
+        jobs.push_back(runs.back());
+      }
+    auto ended = std::make_shared<std::atomic<std::size_t>>(0);
+    start(jobs, name, [ended] { ++*ended; });
+    // Until every task has ended; a cancel scancels them (the monitor does), a stopping
+    // executor cancels them itself.
+    bool cancelled = false;
+    while (*ended < jobs.size()) {
+      if (cancel && cancel->load() && !cancelled) {
+        for (const auto& j : jobs) j->cancel();
+        cancelled = true;
+      }
+      if (stopping()) {
+        std::vector<std::string> argv{"scancel"};
+        for (const auto& j : jobs)
+          if (!j->finished() && !j->task().job.empty()) argv.push_back(j->task().job);
+        if (argv.size() > 1) runCommand(argv, 30);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    // Per task, the repeat of least CPU time among those that ran to the end.
+    std::vector<TradeoffOutcome> out;
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      TaskOutcome best;
+      bool have = false;
+      for (int r = 0; r < repeat; ++r) {
+        const auto& job = runs[k * repeat + r];
+        TaskOutcome o = job->finished() ? job->outcome() : TaskOutcome{};
+        if (!job->finished()) o.status = "cancelled", o.error = "the server stopped";
+        if (!have || (o.status == "ok" && (best.status != "ok" || o.cpu_s < best.cpu_s))) best = std::move(o);
+        have = true;
+      }
+      out.push_back(tradeoffOutcome(best));
+    }
+    return out;
+  };
 }
 
 }  // namespace flexmbd::server

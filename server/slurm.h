@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "analysis/tradeoff.h"
 #include "jobs.h"
 #include "spool.h"
 
@@ -79,6 +80,12 @@ class SlurmExecutor final : public Executor {
   // Stops following the arrays (they go on running on the cluster).
   void stop() override;
 
+  // A trade-off's runner (analysis/tradeoff.h) on this executor: each call one array in the
+  // spool (`group`-1, `group`-2, ...; a task per run and repeat), waited for; a cancel
+  // scancels its tasks.
+  TradeoffRunner tradeoffRunner(const std::string& group);
+  bool stopping() const;
+
   const SlurmOptions& options() const { return options_; }
   Spool& spool() { return spool_; }
 
@@ -110,7 +117,7 @@ class SlurmExecutor final : public Executor {
   Spool spool_;
   std::mutex submit_m_;  // one submission at a time (the spool's room, arrays.json)
   std::set<std::string> staged_;  // with submit_m_
-  std::mutex m_;
+  mutable std::mutex m_;
   std::condition_variable cv_;
   bool stopping_ = false;
   std::vector<std::shared_ptr<Array>> arrays_;

@@ -3,13 +3,14 @@
 #include <algorithm>
 
 #include "results_store.h"
+#include "slurm.h"
 
 namespace flexmbd::server {
 
 TradeoffJob::TradeoffJob(std::string id, std::string model, std::shared_ptr<PreparedTradeoff> prepared,
-                         std::shared_ptr<ResultsStore> results)
+                         std::shared_ptr<ResultsStore> results, TradeoffRunner runner)
     : Job(std::move(id)), model_(std::move(model)), results_(std::move(results)),
-      prepared_(std::move(prepared)) {
+      runner_(std::move(runner)), prepared_(std::move(prepared)) {
   total_ = tradeoffRuns(*prepared_);
 }
 
@@ -81,7 +82,7 @@ JobStatus TradeoffJob::execute(const std::atomic<bool>& cancel) {
         total_ = std::max(total, done);
         running_ = running;
       },
-      &cancel);
+      &cancel, runner_);
   const JobStatus end = cancel ? JobStatus::cancelled : ok ? JobStatus::done : JobStatus::failed;
   std::lock_guard<std::mutex> lock(m_);
   if (end != JobStatus::failed) keep(std::move(report));
@@ -102,9 +103,10 @@ void TradeoffJob::keep(TradeoffReport report) {
   report_ = std::make_shared<const TradeoffReport>(std::move(report));
 }
 
-TradeoffJobs::TradeoffJobs(size_t max_queued, size_t keep, std::shared_ptr<ResultsStore> results)
+TradeoffJobs::TradeoffJobs(size_t max_queued, size_t keep, std::shared_ptr<ResultsStore> results,
+                           std::shared_ptr<SlurmExecutor> slurm)
     : queue_("trade-offs", "T", QueueLimits{max_queued, keep}, std::make_unique<LocalPool>(1)),
-      results_(std::move(results)) {
+      results_(std::move(results)), slurm_(std::move(slurm)) {
   if (!results_) return;
   std::vector<std::shared_ptr<Job>> recovered;
   for (const TradeoffRecord& r : results_->takeTradeoffs()) {
@@ -119,8 +121,13 @@ TradeoffJobs::TradeoffJobs(size_t max_queued, size_t keep, std::shared_ptr<Resul
 TradeoffJobs::~TradeoffJobs() { shutdown(); }
 
 std::string TradeoffJobs::submit(std::shared_ptr<PreparedTradeoff> prepared,
-                                 const std::string& model) {
-  auto job = std::make_shared<TradeoffJob>(queue_.newId(), model, std::move(prepared), results_);
+                                 const std::string& model, const std::string& executor) {
+  if (executor != "local" && (executor != "slurm" || !slurm_))
+    throw std::invalid_argument("no executor '" + executor + "' for trade-offs");
+  const std::string id = queue_.newId();
+  // On Slurm the job itself only waits for its arrays (one trade-off at a time still).
+  auto job = std::make_shared<TradeoffJob>(id, model, std::move(prepared), results_,
+                                           executor == "slurm" ? slurm_->tradeoffRunner(id) : TradeoffRunner{});
   queue_.submit({job});
   return job->id();
 }

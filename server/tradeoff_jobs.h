@@ -16,6 +16,7 @@
 namespace flexmbd::server {
 
 class ResultsStore;
+class SlurmExecutor;
 struct TradeoffRecord;
 
 // A trade-off report as the server serves it: JSON, the table (CSV) and the plot (SVG).
@@ -37,8 +38,9 @@ struct TradeoffSnapshot {
 class TradeoffJob final : public Job {
  public:
   // `results`: where it is recorded (nullptr: nowhere).
+  // `runner`: where its runs run (empty: on the job's thread).
   TradeoffJob(std::string id, std::string model, std::shared_ptr<PreparedTradeoff> prepared,
-              std::shared_ptr<ResultsStore> results = nullptr);
+              std::shared_ptr<ResultsStore> results = nullptr, TradeoffRunner runner = {});
   // A recorded trade-off (final; one recorded before it ended is interrupted).
   explicit TradeoffJob(const TradeoffRecord& recovered);
   TradeoffSnapshot snapshot() const;
@@ -56,6 +58,7 @@ class TradeoffJob final : public Job {
 
   const std::string model_;
   const std::shared_ptr<ResultsStore> results_;
+  const TradeoffRunner runner_;
   bool started_ = false;  // it has run (with m_)
   mutable std::mutex m_;
   std::shared_ptr<PreparedTradeoff> prepared_;  // released when it has run
@@ -70,12 +73,18 @@ class TradeoffJobs {
  public:
   // At most `max_queued` jobs wait; the `keep` newest ended jobs are kept (ids T1, T2, ...).
   // With `results`, the trade-offs recorded there are listed first (ids continue after them).
+  // With `slurm`, a trade-off may run its runs there (submit's executor "slurm").
   explicit TradeoffJobs(size_t max_queued = 4, size_t keep = 16,
-                        std::shared_ptr<ResultsStore> results = nullptr);
+                        std::shared_ptr<ResultsStore> results = nullptr,
+                        std::shared_ptr<SlurmExecutor> slurm = nullptr);
   ~TradeoffJobs();  // shutdown()
 
   // The new job's id. Throws JobRefused when the queue is full (429) or stopping (503).
-  std::string submit(std::shared_ptr<PreparedTradeoff> prepared, const std::string& model);
+  // `executor`: "local" (this process, one trade-off at a time) or "slurm" (its reference,
+  // then its grid as one array; std::invalid_argument without a Slurm executor).
+  std::string submit(std::shared_ptr<PreparedTradeoff> prepared, const std::string& model,
+                     const std::string& executor = "local");
+  bool hasSlurm() const { return slurm_ != nullptr; }
   // False for an unknown id.
   bool snapshot(const std::string& id, TradeoffSnapshot& out) const;
   // Cancels a queued or running job; false for an unknown id.
@@ -86,6 +95,7 @@ class TradeoffJobs {
  private:
   JobQueue queue_;
   std::shared_ptr<ResultsStore> results_;
+  std::shared_ptr<SlurmExecutor> slurm_;
 };
 
 }  // namespace flexmbd::server

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/csv.h"
+#include "model/model.h"
 #include "model_loader.h"
 #include "simulation.h"
 #include "util/cartesian.h"
@@ -104,12 +105,7 @@ void build(const spec::Model& base, const std::string& base_dir, Candidate& c,
   issues.insert(issues.end(), found.begin(), found.end());
 }
 
-// The sampled series and result of one run.
-struct Outcome {
-  Series series;
-  RunResult result;
-  int coordinates = 0;
-};
+using Outcome = TradeoffOutcome;
 
 // Runs a compiled simulation from its initial state.
 Outcome runOnce(Simulation& sim, const std::atomic<bool>* cancel) {
@@ -355,12 +351,17 @@ spec::Model referenceBase(const spec::Model& base, double step) {
   return m;
 }
 
+TradeoffTask taskOf(const PreparedTradeoff& p, const Candidate& c, std::string label) {
+  return TradeoffTask{&c.model, c.compiled, p.base_dir, std::move(label)};
+}
+
 // The reference run of the model as given, its step halved (without a given step or rtol)
 // until a run at twice its step (ten times its rtol) differs from it by under a twentieth
 // of the tolerance (at most 4 halvings); then Richardson-extrapolated at fixed steps.
 bool makeReference(const PreparedTradeoff& p, Series& reference, TradeoffReport& report,
                    std::vector<spec::Issue>& issues, int& done, int total,
-                   const TradeoffProgress& progress, const std::atomic<bool>* cancel) {
+                   const TradeoffProgress& progress, const std::atomic<bool>* cancel,
+                   const TradeoffRunner& runner) {
   const TradeoffPlan& plan = p.plan;
   Candidate ref;
   // Default: generalized-alpha, implicit (stable on stiff meshes) and second order on
@@ -387,14 +388,28 @@ bool makeReference(const PreparedTradeoff& p, Series& reference, TradeoffReport&
   // 2^p of the reference integrator's order p.
   const double order = std::ldexp(1.0, integratorTraits(ref.integrator)->order);
   for (int halvings = 0;; ++halvings) {
-    if (halvings == 0) {
-      if (progress) progress(done, total, "reference check: " + describeSolver(rowOf(check)));
-      coarse = runCandidate(check, cancel);
+    Outcome fine;
+    if (runner) {
+      // Elsewhere: the check and the first reference together, then each refinement.
+      std::vector<TradeoffTask> tasks;
+      if (halvings == 0) tasks.push_back(taskOf(p, check, "reference check: " + describeSolver(rowOf(check))));
+      tasks.push_back(taskOf(p, ref, "reference: " + describeSolver(rowOf(ref))));
+      if (progress) progress(done, total, tasks.back().label);
+      std::vector<Outcome> out = runner(tasks, 1, cancel);
+      out.resize(tasks.size());
+      if (halvings == 0) coarse = std::move(out.front());
+      fine = std::move(out.back());
+      done += static_cast<int>(tasks.size());
+    } else {
+      if (halvings == 0) {
+        if (progress) progress(done, total, "reference check: " + describeSolver(rowOf(check)));
+        coarse = runCandidate(check, cancel);
+        ++done;
+      }
+      if (progress) progress(done, total, "reference: " + describeSolver(rowOf(ref)));
+      fine = runCandidate(ref, cancel);
       ++done;
     }
-    if (progress) progress(done, total, "reference: " + describeSolver(rowOf(ref)));
-    Outcome fine = runCandidate(ref, cancel);
-    ++done;
     if (fine.result.status != "ok") {
       report.cancelled = fine.result.status == "cancelled";
       issues.push_back({"plan.reference", "the reference run (the model as given, " +
@@ -451,7 +466,7 @@ void collectWarnings(const TradeoffPlan& plan, TradeoffReport& report) {
 
 bool executeTradeoff(const PreparedTradeoff& p, TradeoffReport& report,
                      std::vector<spec::Issue>& issues, const TradeoffProgress& progress,
-                     const std::atomic<bool>* cancel) {
+                     const std::atomic<bool>* cancel, const TradeoffRunner& runner) {
   const TradeoffPlan& plan = p.plan;
   report = TradeoffReport{};
   report.tolerance = plan.tolerance;
@@ -465,23 +480,34 @@ bool executeTradeoff(const PreparedTradeoff& p, TradeoffReport& report,
   if (!plan.reference_csv.empty()) {
     reference = p.reference_csv;
     report.reference = "a given CSV (" + std::to_string(reference.t.size()) + " samples)";
-  } else if (!makeReference(p, reference, report, issues, done, total, progress, cancel)) {
+  } else if (!makeReference(p, reference, report, issues, done, total, progress, cancel, runner)) {
     return false;
   }
 
-  // The grid.
-  for (const Candidate& c : p.grid) {
-    if (cancel && cancel->load()) {
+  // The grid: elsewhere at once, or here one run after another.
+  std::vector<Outcome> elsewhere;
+  if (runner && !p.grid.empty() && !(cancel && cancel->load())) {
+    std::vector<TradeoffTask> tasks;
+    for (const Candidate& c : p.grid) tasks.push_back(taskOf(p, c, tradeoffRowLabel(rowOf(c))));
+    if (progress) progress(done, total, "the grid: " + std::to_string(tasks.size()) + " runs");
+    elsewhere = runner(tasks, plan.repeat, cancel);
+    elsewhere.resize(tasks.size());
+  }
+  for (std::size_t k = 0; k < p.grid.size(); ++k) {
+    const Candidate& c = p.grid[k];
+    if (!runner && cancel && cancel->load()) {
       report.cancelled = true;
       break;
     }
     TradeoffRow row = rowOf(c);
-    if (progress) progress(done, total, tradeoffRowLabel(row));
-    const Outcome o = runBest(c, plan.repeat, cancel);
+    if (!runner && progress) progress(done, total, tradeoffRowLabel(row));
+    Outcome o = runner ? std::move(elsewhere[k]) : runBest(c, plan.repeat, cancel);
+    if (o.coordinates == 0 && c.compiled) o.coordinates = c.compiled->n;
     ++done;
     measure(reference, o, report.sensors, plan.tolerance, row);
-    if (o.result.status == "cancelled") {
+    if (o.result.status == "cancelled") {  // elsewhere, the runs that ended are kept
       report.cancelled = true;
+      if (runner) continue;
       break;
     }
     report.rows.push_back(std::move(row));

@@ -18,6 +18,7 @@
 #include "analysis/tradeoff_plan.h"
 #include "integrators/integrator.h"
 #include "model/spec.h"
+#include "simulation.h"  // RunResult
 
 namespace flexmbd {
 
@@ -57,6 +58,26 @@ struct TradeoffReport {
 
 using TradeoffProgress = std::function<void(int done, int total, const std::string& running)>;
 
+// One run of a trade-off, as what runs it sees it: the spec (io files read relative to
+// base_dir) and that spec compiled.
+struct TradeoffTask {
+  const spec::Model* model = nullptr;
+  std::shared_ptr<const Model> compiled;
+  std::string base_dir;
+  std::string label;  // "reference: generalized-alpha h = 0.001", a row's setting
+};
+// What a run gave: its samples and result (coordinates: 0 when the runner does not know).
+struct TradeoffOutcome {
+  Series series;
+  RunResult result;
+  int coordinates = 0;
+};
+// Runs a trade-off's tasks somewhere else (a Slurm array: server/slurm.h), each `repeat`
+// times (its outcome: the one of least CPU time); their outcomes in order. Without one, the
+// trade-off runs them on the calling thread, one after another.
+using TradeoffRunner = std::function<std::vector<TradeoffOutcome>(
+    const std::vector<TradeoffTask>& tasks, int repeat, const std::atomic<bool>* cancel)>;
+
 // A validated plan, ready to run (opaque): every run's spec, each compiled once.
 struct PreparedTradeoff;
 
@@ -70,9 +91,11 @@ std::shared_ptr<PreparedTradeoff> prepareTradeoff(const spec::Model& model,
 // Runs the reference and the grid of a prepared trade-off (sequentially, on this thread;
 // once per prepared trade-off). False with the problem when the reference run fails or is
 // cancelled. Failed runs are rows with their error.
+// With a runner: the reference's runs (each refinement at once), then the whole grid as one
+// call; the report is the same as run here, the CPU times aside.
 bool executeTradeoff(const PreparedTradeoff& p, TradeoffReport& report,
                      std::vector<spec::Issue>& issues, const TradeoffProgress& progress = {},
-                     const std::atomic<bool>* cancel = nullptr);
+                     const std::atomic<bool>* cancel = nullptr, const TradeoffRunner& runner = {});
 // The number of runs it makes at least (the reference's refinement may add up to four).
 int tradeoffRuns(const PreparedTradeoff& p);
 

@@ -230,6 +230,50 @@ TEST(Slurm, TheBatchCliGivesTheSameTableBothWays) {
     EXPECT_EQ(f.path().string().find(".part"), std::string::npos) << f.path();
 }
 
+TEST(Slurm, ATradeoffGridOnSlurmGivesTheLocalReport) {
+  REQUIRE_CLUSTER();
+  const std::string spool = tempPath("spool_tradeoff");
+  const Server s = startServe("tradeoff", spool);
+  ASSERT_GT(s.port, 0) << s.text;
+  httplib::Client c("127.0.0.1", s.port);
+  json plan = json::parse(R"({"model": "pendulum", "set": {"solver.t_end": 1}, "integrators": ["hht", "generalized-alpha"],
+                              "steps": [0.004, 0.002], "repeat": 2})");
+  std::vector<json> reports;
+  for (const char* executor : {"local", "slurm"}) {
+    plan["executor"] = executor;
+    const auto r = c.Post("/api/tradeoff", plan.dump(), "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 202) << r->body;
+    const std::string id = json::parse(r->body)["id"];
+    json t;
+    for (int i = 0; i < 1200; ++i) {
+      t = getJson(c, "/api/tradeoff/" + id);
+      if (t.value("status", "") != "queued" && t.value("status", "") != "running") break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ASSERT_EQ(t.value("status", ""), "done") << t.dump(1);
+    reports.push_back(t["report"]);
+  }
+  // The reference (its check included) and every row, to the last digit; the CPU times
+  // (and so the verdict, the fastest row) aside.
+  EXPECT_EQ(reports[0]["reference"]["how"], reports[1]["reference"]["how"]);
+  EXPECT_EQ(reports[0]["reference"]["check"], reports[1]["reference"]["check"]);
+  ASSERT_EQ(reports[0]["rows"].size(), 4u);
+  ASSERT_EQ(reports[1]["rows"].size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    json a = reports[0]["rows"][k], b = reports[1]["rows"][k];
+    EXPECT_GT(b["cpu_s"].get<double>(), 0.0);
+    a.erase("cpu_s"), b.erase("cpu_s");
+    EXPECT_EQ(a, b) << k;
+  }
+  EXPECT_EQ(reports[0]["most_accurate"], reports[1]["most_accurate"]);
+  // The reference's array, then the grid's: two folders in the spool.
+  std::size_t arrays = 0;
+  for (const auto& f : fs::directory_iterator(spool)) arrays += f.is_directory();
+  EXPECT_EQ(arrays, 2u);
+  stopServe(s);
+}
+
 TEST(Slurm, CancellingABatchMidArrayLeavesNoTaskRunning) {
   REQUIRE_CLUSTER();
   const std::string spool = tempPath("spool_cancel");
