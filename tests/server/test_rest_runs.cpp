@@ -283,6 +283,44 @@ TEST(RestRuns, ABatchSweepsTheCartesianProductAndSummarizesEachRun) {
   EXPECT_EQ(c.Post("/api/batch", bad.dump(), "application/json")->status, 400);
 }
 
+TEST(RestRuns, ABatchNamesItsExecutorAndADeleteCancelsEveryRunOfIt) {
+  // docs/server.md, "Batches": the executor per request (local here: this server has no
+  // spool, so slurm is a 400 and nothing is queued), DELETE /api/batch/{id}, and a swept
+  // array quoted in the CSV table (RFC 4180).
+  LiveServer s;
+  s.writeModel("pend", kPendulum);
+  httplib::Client c("127.0.0.1", s.port);
+  json body{{"model", "pend"}, {"executor", "slurm"}, {"sweep", {{"bodies.ball.mass", {1, 2}}}}};
+  EXPECT_NE(post(c, "/api/batch", body, 400)["error"].get<std::string>().find("no slurm executor"), std::string::npos);
+  body["executor"] = "cluster";
+  post(c, "/api/batch", body, 400);
+  EXPECT_TRUE(json::parse(c.Get("/api/runs")->body).empty());  // nothing was queued
+  json t{{"model", "pend"}, {"executor", "slurm"}, {"integrators", {"hht"}}, {"steps", {1e-3}}};
+  EXPECT_NE(post(c, "/api/tradeoff", t, 400)["error"].get<std::string>().find("no slurm executor"), std::string::npos);
+  // Local, named: long runs, cancelled by one DELETE.
+  body["executor"] = "local";
+  body["set"] = {{"solver.t_end", 1e4}};
+  const json started = post(c, "/api/batch", body, 202);
+  EXPECT_EQ(started["executor"], "local");
+  const std::string id = started["id"];
+  const auto del = c.Delete(("/api/batch/" + id).c_str());
+  ASSERT_TRUE(del);
+  EXPECT_EQ(del->status, 200) << del->body;
+  EXPECT_EQ(json::parse(del->body)["runs"], 2);
+  for (const auto& run : started["runs"]) EXPECT_EQ(waitRun(c, run)["status"], "cancelled");
+  const json b = json::parse(c.Get(("/api/batch/" + id).c_str())->body);
+  EXPECT_EQ(b["executor"], "local");
+  EXPECT_EQ(b["finished"], 2);
+  EXPECT_EQ(json::parse(c.Delete(("/api/batch/" + id).c_str())->body)["cancel"], "every run had already ended");
+  EXPECT_EQ(c.Delete("/api/batch/b999")->status, 404);
+  // An array value in the sweep: one quoted CSV field.
+  const json vel = post(c, "/api/batch", {{"model", "pend"}, {"set", {{"solver.t_end", 0.01}}},
+                                          {"sweep", {{"bodies.ball.velocity", {{0, 0, 0}, {0.1, 0, 0}}}}}}, 202);
+  for (const auto& run : vel["runs"]) waitRun(c, run);
+  const std::string csv = c.Get(("/api/batch/" + vel["id"].get<std::string>() + "?format=csv").c_str())->body;
+  EXPECT_NE(csv.find("\n" + vel["runs"][1].get<std::string>() + ",\"[0.1,0,0]\",done,"), std::string::npos) << csv;
+}
+
 TEST(RestRuns, ABatchOverTheFormulationLinesUpColumnsThatOnlySomeRunsHave) {
   LiveServer s;
   // A cantilever with a tip sensor and a modal-coordinates sensor (columns only when modal).
