@@ -158,7 +158,12 @@ int batch(const std::vector<std::string>& args) {
     return 1;
   }
   std::size_t failed = 0;
-  for (const auto& r : batch->runs) failed += r->state() != server::JobStatus::done ? 1 : 0;
+  for (const auto& r : batch->runs) {
+    if (r->state() == server::JobStatus::done) continue;
+    ++failed;
+    const server::RunStatus st = r->status();
+    std::cerr << st.id << ": " << server::toString(st.status) << (st.error.empty() ? "" : ": " + st.error) << "\n";
+  }
   if (!quiet)
     std::cerr << batch->runs.size() - failed << " of " << batch->runs.size() << " runs done ("
               << batch->executor << ")\n";

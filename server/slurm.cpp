@@ -286,13 +286,9 @@ void SlurmExecutor::start(const std::vector<std::shared_ptr<Job>>& jobs, const s
     Task& t = a->tasks[k];
     // A job cancelled before it was submitted stays cancelled; poll() scancels its task.
     t.job->begin();
-    if (id.empty()) {
-      TaskOutcome o;
-      o.status = "failed";
-      o.error = why;
-      settle(*a, t, o);
-      continue;
-    }
+    // Refused: the monitor ends it (never here: the queue's lock is held while we start, and
+    // `ended` takes it).
+    if (id.empty()) continue;
     t.slurm_id = id + "_" + std::to_string(k);
     t.attempts = 1;
     TaskInfo info;
@@ -302,8 +298,8 @@ void SlurmExecutor::start(const std::vector<std::shared_ptr<Job>>& jobs, const s
     info.attempts = 1;
     t.job->setTask(info);
   }
-  if (id.empty()) return;
-  record(*a);
+  if (id.empty()) a->refused = why.empty() ? "sbatch refused the array" : why;
+  else record(*a);
   {
     std::lock_guard<std::mutex> l(m_);
     arrays_.push_back(a);
@@ -368,6 +364,15 @@ void SlurmExecutor::settle(Array& a, Task& t, const TaskOutcome& o) {
 }
 
 bool SlurmExecutor::poll(Array& a) {
+  if (!a.refused.empty()) {
+    TaskOutcome o;
+    o.status = "failed";
+    o.error = a.refused;
+    for (Task& t : a.tasks)
+      if (!t.settled) settle(a, t, o);
+    record(a);  // finished: the spool may remove it
+    return true;
+  }
   // Submissions to look for in squeue: those of the tasks not settled.
   std::set<std::string> jobs;
   for (const Task& t : a.tasks)

@@ -101,6 +101,7 @@ class SlurmExecutor final : public Executor {
   struct Array {
     std::string group;
     bool retry = true;  // false for an array taken up after it had finished
+    std::string refused;  // why sbatch refused it: the monitor ends its jobs failed
     std::vector<Task> tasks;
     std::function<void()> ended;
   };
