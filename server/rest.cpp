@@ -196,7 +196,9 @@ void RestServer::Impl::routes() {
                          {"default_model", options.default_model},
                          {"workers", runs.workers()},
                          {"max_queued", runs.limits().max_queued},
-                         {"max_stream_clients", options.max_stream_clients}});
+                         {"max_stream_clients", options.max_stream_clients},
+                         {"executors", runs.hasExecutor("slurm") ? json::array({"local", "slurm"}) : json::array({"local"})},
+                         {"executor", options.executor}});
   });
   http.Get("/api/models", [this](const httplib::Request&, httplib::Response& res) {
     json list = json::array();

@@ -51,7 +51,10 @@ TEST(Rest, ModelsCanBeWrittenListedReadAndDeleted) {
   EXPECT_EQ(c.Delete("/api/models/pendulum")->status, 204);
   EXPECT_EQ(c.Delete("/api/models/pendulum")->status, 404);
   EXPECT_EQ(c.Get("/api/models/pendulum")->status, 404);
-  EXPECT_EQ(json::parse(c.Get("/api/config")->body)["ws_port"], s.ws_port);
+  const json config = json::parse(c.Get("/api/config")->body);
+  EXPECT_EQ(config["ws_port"], s.ws_port);
+  EXPECT_EQ(config["executors"], json::array({"local"}));  // no spool: local only
+  EXPECT_EQ(config["executor"], "local");
 }
 
 TEST(Rest, AnInvalidModelIsRefusedWithEveryErrorAndTheFileIsKept) {

@@ -176,6 +176,10 @@ TEST(Slurm, ASixteenRunSweepOnSlurmEqualsTheLocalTable) {
   const Server s = startServe("s16", spool);
   ASSERT_GT(s.port, 0) << s.text;
   httplib::Client c("127.0.0.1", s.port);
+  // The server says it has both executors, local the default.
+  const json config = getJson(c, "/api/config");
+  EXPECT_EQ(config["executors"], json({"local", "slurm"})) << config;
+  EXPECT_EQ(config["executor"], "local");
   json plan = json::parse(kSweep16);
   plan["executor"] = "local";
   const auto local = c.Post("/api/batch", plan.dump(), "application/json");
