@@ -89,7 +89,9 @@ CommandResult runCommand(const std::vector<std::string>& argv, double timeout_s)
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (killed) {
-    r.error = argv[0] + " did not answer within " + std::to_string(static_cast<int>(timeout_s)) + " s";
+    std::ostringstream limit;
+    limit << timeout_s;
+    r.error = argv[0] + " did not answer within " + limit.str() + " s";
   } else if (WIFEXITED(status)) {
     r.exit_code = WEXITSTATUS(status);
     if (r.exit_code == 127) r.error = "cannot run " + argv[0] + " (not installed, or not on PATH)";
@@ -288,7 +290,13 @@ void SlurmExecutor::start(const std::vector<std::shared_ptr<Job>>& jobs, const s
     t.job->begin();
     // Refused: the monitor ends it (never here: the queue's lock is held while we start, and
     // `ended` takes it).
-    if (id.empty()) continue;
+    if (id.empty()) {
+      TaskInfo info;
+      info.executor = "slurm";
+      info.state = "NOT SUBMITTED";
+      t.job->setTask(info);
+      continue;
+    }
     t.slurm_id = id + "_" + std::to_string(k);
     t.attempts = 1;
     TaskInfo info;
@@ -406,6 +414,13 @@ bool SlurmExecutor::poll(Array& a) {
       changed = true;
       continue;
     }
+    if (t.slurm_id.empty()) {  // taken up from a spool whose submission sbatch refused
+      o.status = "failed";
+      o.error = "its task was never submitted to Slurm";
+      settle(a, t, o);
+      changed = true;
+      continue;
+    }
     const auto s = states.find(t.slurm_id);
     if (s != states.end()) {
       t.unseen = 0;
@@ -437,7 +452,7 @@ bool SlurmExecutor::poll(Array& a) {
     t.job->setTask(info);
     if (t.scancelled || st.state == "CANCELLED") {
       o.status = "cancelled";
-      o.error = "cancelled (" + describeEnd(st) + ")";
+      o.error = "cancelled: " + describeEnd(st);
       settle(a, t, o);
       changed = true;
       continue;
@@ -449,8 +464,10 @@ bool SlurmExecutor::poll(Array& a) {
     o.status = "lost";
     o.error = "the task " + t.slurm_id + " ended without its summary: " + describeEnd(st);
     if (t.attempts > 1) o.error += ", after " + std::to_string(t.attempts) + " attempts";
+    // The exit status when it exited; -1 (unknown) when a signal ended it.
     const auto colon = st.exit_code.find(':');
-    if (!st.exit_code.empty()) {
+    const std::string signal = colon == std::string::npos ? "0" : st.exit_code.substr(colon + 1);
+    if (!st.exit_code.empty() && signal == "0") {
       try {
         o.exit_code = std::stoi(st.exit_code.substr(0, colon));
       } catch (const std::exception&) {

@@ -81,17 +81,17 @@ std::string taskModelText(const spec::Model& model, const std::string& base_dir)
 Spool::Spool(const std::string& dir, std::uint64_t quota_bytes, std::size_t max_kept)
     : quota_(quota_bytes), max_kept_(std::max<std::size_t>(1, max_kept)) {
   if (dir.empty()) throw std::runtime_error("the spool needs a folder (--spool DIR)");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) throw std::runtime_error("cannot make the spool folder " + dir);
   dir_ = fs::absolute(dir).lexically_normal().string();
   while (dir_.size() > 1 && dir_.back() == '/') dir_.pop_back();
   // '%' starts one of sbatch's file name patterns; control characters, quotes and line
-  // breaks have no place in a path handed to the task script.
+  // breaks have no place in a path handed to the task script. Checked before anything is made.
   for (unsigned char c : dir_)
     if (c < 0x20 || c == '%' || c == '"' || c == '\\' || c == '`' || c == '$' || c == 0x7f)
       throw std::runtime_error("the spool folder's path may not hold '%', quotes, '$', '`', "
                                "backslashes or control characters: " + dir_);
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (!fs::is_directory(dir_)) throw std::runtime_error("cannot make the spool folder " + dir_);
 }
 
 std::string Spool::folder(const std::string& name) const {
@@ -157,20 +157,33 @@ bool Spool::outcome(const std::string& name, int k, TaskOutcome& out) const {
   }
   if (!s.is_object()) return false;
   TaskOutcome o;
-  o.status = s.value("status", std::string("failed"));
-  o.error = s.value("error", std::string());
-  o.exit_code = s.value("exit_code", -1);
-  o.t = s.value("t", 0.0);
-  o.cpu_s = s.value("cpu_s", 0.0);
-  o.steps = s.value("steps", 0L);
-  o.newton_iterations = s.value("newton_iterations", 0L);
-  o.factorizations = s.value("factorizations", 0L);
-  o.rejected = s.value("rejected", 0L);
-  if (s.contains("warnings") && s["warnings"].is_array())
-    for (const auto& w : s["warnings"])
-      if (w.is_string()) o.warnings.push_back(w.get<std::string>());
-  // The rows: the CSV, renamed into place before the summary was written.
-  const std::string csv = readText(dir / (base + ".csv"));
+  try {
+    o.status = s.value("status", std::string("failed"));
+    o.error = s.value("error", std::string());
+    o.exit_code = s.value("exit_code", -1);
+    o.t = s.value("t", 0.0);
+    o.cpu_s = s.value("cpu_s", 0.0);
+    o.steps = s.value("steps", 0L);
+    o.newton_iterations = s.value("newton_iterations", 0L);
+    o.factorizations = s.value("factorizations", 0L);
+    o.rejected = s.value("rejected", 0L);
+    if (s.contains("warnings") && s["warnings"].is_array())
+      for (const auto& w : s["warnings"])
+        if (w.is_string()) o.warnings.push_back(w.get<std::string>());
+  } catch (const std::exception& e) {  // complete, but not what flexmbd run writes
+    out = TaskOutcome{};
+    out.status = "failed";
+    out.error = "its summary is not one flexmbd run writes: " + std::string(e.what());
+    return true;
+  }
+  // The rows: the CSV, renamed into place before the summary was written (a run that
+  // loaded writes one, a header at least).
+  const fs::path csv_file = dir / (base + ".csv");
+  if (o.status != "invalid" && !fs::exists(csv_file)) {
+    o.status = "failed";
+    o.error = "its CSV " + csv_file.string() + " is missing";
+  }
+  const std::string csv = readText(csv_file);
   if (!csv.empty()) {
     std::vector<double> t;
     std::vector<std::vector<double>> rows;

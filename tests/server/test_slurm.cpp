@@ -619,7 +619,7 @@ TEST(Slurm, AClientsCancelIsSentToScancelAndTheJobEndsCancelled) {
   const auto o = jobs[0]->absorbed();
   ASSERT_EQ(o.size(), 1u);
   EXPECT_EQ(o[0].status, "cancelled");
-  EXPECT_EQ(o[0].error, "cancelled (killed by signal 15 (Slurm: CANCELLED))");
+  EXPECT_EQ(o[0].error, "cancelled: killed by signal 15 (Slurm: CANCELLED)");
   // The other task is not in squeue any more either (the fake scancel emptied it) and ends
   // as scontrol says, but was never scancelled.
   ASSERT_TRUE(waitUntil([&] { return jobs[1]->finished(); }));
@@ -657,8 +657,10 @@ TEST(Slurm, StageWritesTheFolderUnstageRemovesItAndTheQuotaRefusesWith507) {
   } catch (const JobRefused& e) {
     EXPECT_EQ(e.httpStatus(), 507);
   }
-  // start() stages what was not staged: past the quota its jobs end failed saying why.
+  // start() stages what was not staged: past the quota its jobs end failed saying why (the
+  // monitor ends them: start() is called under the queue's lock).
   tiny.start(jobsOf(jobs), "b4", [] {});
+  EXPECT_TRUE(waitUntil([&] { return jobs[0]->finished() && jobs[1]->finished(); }));
   for (const auto& j : jobs) {
     EXPECT_EQ(j->state(), JobStatus::failed);
     ASSERT_EQ(j->absorbed().size(), 1u);
@@ -674,6 +676,7 @@ TEST(Slurm, AJobWithoutAModelFileEndsFailedAndIsNotSubmitted) {
   SlurmExecutor ex(slurm.options());
   auto bare = std::make_shared<TaskJob>("r1", "");
   ex.start({bare}, "b1", [] {});
+  EXPECT_TRUE(waitUntil([&] { return bare->finished(); }));
   EXPECT_EQ(bare->state(), JobStatus::failed);
   ASSERT_EQ(bare->absorbed().size(), 1u);
   EXPECT_NE(bare->absorbed()[0].error.find("model file"), std::string::npos) << bare->absorbed()[0].error;
