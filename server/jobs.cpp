@@ -228,12 +228,7 @@ void JobQueue::resume(const std::vector<std::shared_ptr<Job>>& jobs, const std::
   std::shared_ptr<Executor> ex;
   {
     std::lock_guard<std::mutex> lock(m_);
-    for (const auto& j : jobs) {
-      reserveLocked(j->id());
-      if (jobs_.count(j->id())) continue;
-      jobs_[j->id()] = j;
-      order_.push_back(j->id());
-    }
+    addLocked(jobs);
     const auto it = executors_.find(executor);
     if (it != executors_.end() && !stopping_) ex = it->second;
   }
@@ -273,14 +268,18 @@ void JobQueue::forgetOld() {
   }
 }
 
-void JobQueue::adopt(const std::vector<std::shared_ptr<Job>>& jobs) {
-  std::lock_guard<std::mutex> lock(m_);
+void JobQueue::addLocked(const std::vector<std::shared_ptr<Job>>& jobs) {
   for (const auto& j : jobs) {
     reserveLocked(j->id());
     if (jobs_.count(j->id())) continue;
     jobs_[j->id()] = j;
     order_.push_back(j->id());
   }
+}
+
+void JobQueue::adopt(const std::vector<std::shared_ptr<Job>>& jobs) {
+  std::lock_guard<std::mutex> lock(m_);
+  addLocked(jobs);
   forgetOld();
 }
 

@@ -222,6 +222,8 @@ class JobQueue {
  private:
   void forgetOld();                        // with m_ held
   void reserveLocked(const std::string& id);  // with m_ held
+  // Lists jobs made elsewhere (recovered), their ids reserved; with m_ held.
+  void addLocked(const std::vector<std::shared_ptr<Job>>& jobs);
 
   const std::string noun_, prefix_;
   const QueueLimits limits_;
