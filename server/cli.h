@@ -24,6 +24,7 @@ int modes(const std::vector<std::string>& args);
 //   [--formulation BODY=F,...]... [--sensors S,...] [--tolerance TOL] [--reference FILE.csv]
 //   [--reference-integrator NAME] [--reference-step H] [--reference-rtol R] [--plan PLAN.json]
 //   [--set PATH=VALUE]... [--t-end T] [--repeat N] [--out TABLE.csv] [--json FILE] [--svg FILE]
+//   [--executor local|slurm --spool DIR [Slurm options]] (slurm: docs/slurm.md)
 // Exit: 0 done, 1 bad usage or an output that cannot be written, 2 invalid model or plan,
 // 3 the reference run failed.
 int tradeoff(const std::vector<std::string>& args);

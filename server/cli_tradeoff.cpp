@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "slurm.h"
 #include "io/csv.h"
 #include "io/model_files.h"
 #include "io/model_io.h"
@@ -54,12 +55,19 @@ bool writeFile(const std::string& path, const std::string& text) {
 }  // namespace
 
 int tradeoff(const std::vector<std::string>& args) {
-  std::string file, out, json_out, svg_out, plan_file, reference_file;
-  bool quiet = false;
+  std::string file, out, json_out, svg_out, plan_file, reference_file, executor = "local";
+  bool quiet = false, slurm_given = false;
   TradeoffPlan plan;
+  server::SlurmOptions slurm;
   auto value = [&](size_t& i) { return optionValue(args, i); };
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (slurmOption(args, i, slurm, slurm_given)) continue;
+    if (a == "--executor") {
+      executor = value(i);
+      if (executor != "local" && executor != "slurm") throw UsageError("--executor takes local or slurm");
+      continue;
+    }
     if (a == "--out") out = value(i);
     else if (a == "--json") json_out = value(i);
     else if (a == "--svg") svg_out = value(i);
@@ -100,6 +108,19 @@ int tradeoff(const std::vector<std::string>& args) {
     else throw UsageError("unexpected argument " + a);
   }
   if (file.empty()) throw UsageError("missing MODEL.json");
+  if (executor == "slurm" && slurm.spool.empty()) throw UsageError("--executor slurm needs --spool DIR");
+  // On Slurm: the reference's runs, then the grid as one array (docs/slurm.md).
+  std::shared_ptr<server::SlurmExecutor> cluster;
+  TradeoffRunner runner;
+  if (executor == "slurm") {
+    try {
+      cluster = std::make_shared<server::SlurmExecutor>(slurm);
+    } catch (const std::exception& e) {
+      std::cerr << "flexmbd tradeoff: " << e.what() << "\n";
+      return 2;
+    }
+    runner = cluster->tradeoffRunner("tradeoff" + std::to_string(getpid()));
+  }
 
   // Inputs: the model, a plan file (its keys fill what the options left unset), a reference.
   std::vector<spec::Issue> issues;
@@ -144,7 +165,8 @@ int tradeoff(const std::vector<std::string>& args) {
                           if (quiet) return;
                           std::fprintf(stderr, tty ? "\r  [%d/%d] %-70.70s" : "  [%d/%d] %s\n",
                                        done + 1, total, running.c_str());
-                        });
+                        },
+                        nullptr, runner);
   if (tty) std::fprintf(stderr, "\r%80s\r", "");
   if (!issues.empty()) {
     // An invalid model or plan: exit 2; a reference that failed: exit 3. Nothing written.

@@ -30,6 +30,7 @@ void usage() {
                "                   --reference-step H | --reference-rtol R] [--plan PLAN.json]\n"
                "                   [--set PATH=VALUE]... [--t-end T] [--repeat N]\n"
                "                   [--out TABLE.csv] [--json REPORT.json] [--svg PLOT.svg] [--quiet]\n"
+               "                   [--executor local|slurm --spool DIR [Slurm options as batch]]\n"
                "  flexmbd batch PLAN.json [--executor local|slurm] [--models DIR] [--out TABLE.csv]\n"
                "                [--json TABLE.json] [--workers N] [--spool DIR] [--partition P]\n"
                "                [--account A] [--time-limit T] [--throttle K] [--sbatch-arg ARG]...\n"

@@ -558,9 +558,9 @@ std::string tradeoffRowLabel(const TradeoffRow& r) {
 bool runTradeoff(const spec::Model& model, const std::string& base_dir,
                  const TradeoffPlan& plan, TradeoffReport& report,
                  std::vector<spec::Issue>& issues, const TradeoffProgress& progress,
-                 const std::atomic<bool>* cancel) {
+                 const std::atomic<bool>* cancel, const TradeoffRunner& runner) {
   const auto prepared = prepareTradeoff(model, base_dir, plan, issues);
-  return prepared && executeTradeoff(*prepared, report, issues, progress, cancel);
+  return prepared && executeTradeoff(*prepared, report, issues, progress, cancel, runner);
 }
 
 int tradeoffRuns(const PreparedTradeoff& p) {

@@ -103,7 +103,7 @@ int tradeoffRuns(const PreparedTradeoff& p);
 bool runTradeoff(const spec::Model& model, const std::string& base_dir,
                  const TradeoffPlan& plan, TradeoffReport& report,
                  std::vector<spec::Issue>& issues, const TradeoffProgress& progress = {},
-                 const std::atomic<bool>* cancel = nullptr);
+                 const std::atomic<bool>* cancel = nullptr, const TradeoffRunner& runner = {});
 
 // The verdict: the index of the fastest row that ran with error_rel <= tolerance, or -1.
 int cheapestWithin(const TradeoffReport& report, double tolerance);

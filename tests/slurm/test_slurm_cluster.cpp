@@ -278,6 +278,25 @@ TEST(Slurm, ATradeoffGridOnSlurmGivesTheLocalReport) {
   stopServe(s);
 }
 
+TEST(Slurm, TheTradeoffCliGivesTheSameRowsBothWays) {
+  REQUIRE_CLUSTER();
+  const std::string spool = tempPath("spool_tradeoff_cli");
+  const std::string base = std::string(FLEXMBD_BINARY) + " tradeoff " + kModels +
+                           "/pendulum.json --t-end 0.5 --integrators hht,generalized-alpha --steps 4e-3,2e-3 --quiet";
+  const auto local = shell(base + " --json " + tempPath("to_local.json"));
+  const auto remote = shell(base + " --json " + tempPath("to_slurm.json") + " --executor slurm --spool " + spool +
+                            " --poll-seconds 0.2");
+  ASSERT_EQ(local.first, 0) << local.second;
+  ASSERT_EQ(remote.first, 0) << remote.second;
+  json a = json::parse(slurp(tempPath("to_local.json"))), b = json::parse(slurp(tempPath("to_slurm.json")));
+  ASSERT_EQ(a["rows"].size(), 4u);
+  ASSERT_EQ(b["rows"].size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    a["rows"][k].erase("cpu_s"), b["rows"][k].erase("cpu_s");
+    EXPECT_EQ(a["rows"][k], b["rows"][k]) << k;
+  }
+}
+
 TEST(Slurm, CancellingABatchMidArrayLeavesNoTaskRunning) {
   REQUIRE_CLUSTER();
   const std::string spool = tempPath("spool_cancel");
