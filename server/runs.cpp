@@ -333,6 +333,15 @@ std::shared_ptr<Batch> RunManager::submitBatch(Batch batch) {
     for (const auto& run : batch.runs) run->on_change_ = nullptr;
     if (!slurm_ || batch.executor != "slurm") throw std::invalid_argument("no executor '" + batch.executor + "'");
     slurm_->stage(id, {batch.runs.begin(), batch.runs.end()});  // JobRefused: no room in the spool
+    // The batch's record before its array is submitted: a restart lists it whenever it stops.
+    SpoolBatch sb{id, batch.model, batch.paths, batch.values, batch.columns, {}};
+    for (const auto& run : batch.runs)
+      sb.runs.push_back({run->id(), run->model(), run->columns(), run->status().t_end});
+    try {
+      slurm_->spool().writeBatch(sb);
+    } catch (const std::exception&) {
+      // The array runs; only a restart cannot list the batch again.
+    }
   }
   try {
     queue_.submit({batch.runs.begin(), batch.runs.end()}, batch.executor, id);
@@ -344,18 +353,7 @@ std::shared_ptr<Batch> RunManager::submitBatch(Batch batch) {
   batch.id = id;
   auto b = std::make_shared<Batch>(std::move(batch));
   keepBatch(b);
-  if (remote) {
-    SpoolBatch sb{b->id, b->model, b->paths, b->values, b->columns, {}};
-    for (const auto& run : b->runs)
-      sb.runs.push_back({run->id(), run->model(), run->columns(), run->status().t_end});
-    try {
-      slurm_->spool().writeBatch(sb);
-    } catch (const std::exception&) {
-      // The array runs; only a restart cannot list the batch again.
-    }
-  } else if (results_) {
-    recordBatch(*b);
-  }
+  if (!remote && results_) recordBatch(*b);
   return b;
 }
 
@@ -365,7 +363,10 @@ void RunManager::useSlurm(std::shared_ptr<SlurmExecutor> slurm) {
   // The spool's batches, oldest first: each again with its runs, followed to their end.
   for (const std::string& name : slurm->spool().list()) {
     const auto sb = slurm->spool().readBatch(name);
-    if (!sb) continue;
+    // A batch's folder is "b" and its serial number; anything else is not one of ours.
+    if (!sb || sb->id.size() < 2 || sb->id.size() > 16 || sb->id[0] != 'b' ||
+        sb->id.find_first_not_of("0123456789", 1) != std::string::npos)
+      continue;
     auto b = std::make_shared<Batch>(Batch{sb->id, sb->model, "slurm", sb->paths, sb->values, sb->columns, {}});
     std::vector<std::shared_ptr<Job>> jobs;
     for (const auto& entry : sb->runs) {
