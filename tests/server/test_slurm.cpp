@@ -9,6 +9,8 @@
 // refusing, stage/unstage and the quota, and arrays taken up again (resume).
 #include "slurm.h"
 
+#include "runs.h"
+
 #include "io/csv.h"
 
 #include <gtest/gtest.h>
@@ -717,6 +719,40 @@ TEST(Slurm, ResumeTakesUpTheRecordedArraysAndDoesNotRetryAFinishedOne) {
   EXPECT_EQ(slurm.calls("sbatch"), 0u);
   EXPECT_EQ(ended, 2);
   EXPECT_EQ(one[0]->state(), JobStatus::queued);  // not taken up: left to the caller
+}
+
+TEST(Slurm, ARunManagerListsTheSpoolsBatchesAndSkipsFoldersThatAreNotOnes) {
+  // Reference: runs.h (useSlurm: the spool's batches listed again, same run ids, new ids
+  // after them) and spool.h (a batch's folder is "b" and its serial). A folder whose record
+  // is not a batch of ours ("bx", a trade-off's "T3-1") is passed over, not fatal.
+  FakeSlurm slurm("manager");
+  {
+    Spool s(slurm.options().spool, std::uint64_t(1) << 30, 64);
+    s.create("b4", {"{}"});
+    s.writeArrays("b4", SpoolArrays{{"42_0"}, {1}, true});
+    SpoolBatch b{"b4", "pend", {"bodies.ball.mass"}, {{"2"}}, {}, {{"r9", "pend", {"x"}, 1.0}}};
+    s.writeBatch(b);
+    writeTaskFiles(s.folder("b4"), 0, "t,x\n0,1\n1,2\n", R"({"status":"ok","exit_code":0,"t":1,"steps":10})");
+    s.create("bx", {"{}"});
+    SpoolBatch odd = b;
+    odd.id = "bx";
+    s.writeBatch(odd);
+    s.create("T3-1", {"{}"});
+  }
+  PathGuard path(slurm.path());
+  RunManager runs;
+  runs.useSlurm(std::make_shared<SlurmExecutor>(slurm.options()));
+  const auto b = runs.findBatch("b4");
+  ASSERT_TRUE(b);
+  EXPECT_FALSE(runs.findBatch("bx"));
+  ASSERT_EQ(b->runs.size(), 1u);
+  EXPECT_EQ(b->runs[0]->id(), "r9");
+  EXPECT_EQ(b->executor, "slurm");
+  ASSERT_TRUE(waitUntil([&] { return b->runs[0]->finished(); }));
+  EXPECT_EQ(b->runs[0]->state(), JobStatus::done);
+  EXPECT_EQ(b->runs[0]->lastRow(), (std::vector<double>{1, 2}));
+  EXPECT_EQ(b->runs[0]->status().steps, 10);
+  runs.shutdown();
 }
 
 }  // namespace
