@@ -17,9 +17,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 
 namespace flexmbd::server {
 namespace {
@@ -202,11 +204,16 @@ TEST(Access, AboveItsLimitAClientGets429AndAnotherClientIsStillServed) {
     held.back()->send(put);
   }
   // Until the server has counted all three, a probe may still pass (and frees its place).
+  // For at most 4 s (httplib drops a body not sent within 5 s), pausing between probes so
+  // that the server's threads run on a loaded machine (seen under ASan: 2000 back-to-back
+  // probes in 2 s all passed).
   std::string refused;
-  for (int i = 0; i < 2000 && statusOf(refused) != 429; ++i) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(4);
+  while (statusOf(refused) != 429 && std::chrono::steady_clock::now() < until) {
     RawClient probe(s.port);
     probe.send(get("/api/config"));
     refused = probe.response();
+    if (statusOf(refused) != 429) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   ASSERT_EQ(statusOf(refused), 429) << refused;
   EXPECT_NE(refused.find("Retry-After: 1"), std::string::npos);
