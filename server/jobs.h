@@ -1,9 +1,10 @@
 // The one job layer of `flexmbd serve` (docs/server.md, "Jobs"): runs, the runs of a batch and
 // trade-offs share one lifecycle. A job is queued, then running, then ends done, failed or
 // cancelled (final: it never changes again); a job recovered from the results folder whose
-// server stopped before it ended is `interrupted` (final too). A JobQueue bounds how many jobs wait, hands each
-// to an Executor (what runs a job: threads of this process today) and forgets the oldest
-// finished jobs past its limits. No JSON and no HTTP here.
+// server stopped before it ended is `interrupted` (final too). A JobQueue bounds how many
+// jobs wait, hands each submission to one of its named Executors (what runs jobs: `local`,
+// threads of this process; `slurm`, a job array: slurm.h) and forgets the oldest finished
+// jobs past its limits. No JSON and no HTTP here.
 #pragma once
 
 #include <atomic>
