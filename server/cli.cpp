@@ -27,6 +27,7 @@
 #include "results_store.h"
 #include "simulation.h"
 #include "slurm.h"
+#include "spool.h"
 #include "stream.h"
 #include "util/stop.h"
 
@@ -61,18 +62,6 @@ bool load(const std::string& file, const std::vector<std::pair<std::string, std:
   if (!issues.empty())
     out.problem = (issues.front().path.empty() ? "" : issues.front().path + ": ") + issues.front().message;
   return issues.empty();
-}
-
-// Writes `text` to `file` through FILE.part and a rename: a reader never sees half of it.
-bool writeAtomically(const std::string& file, const std::string& text) {
-  const std::string part = file + ".part";
-  {
-    std::ofstream f(part, std::ios::trunc);
-    if (!(f << text) || !f.flush()) return false;
-  }
-  std::error_code ec;
-  std::filesystem::rename(part, file, ec);
-  return !ec;
 }
 
 std::string jsonString(const std::string& s) {
@@ -159,7 +148,7 @@ int run(const std::vector<std::string>& args) {
   Loaded m;
   if (!load(file, sets, m, limits)) {
     if (!summary_file.empty())
-      writeAtomically(summary_file, "{\"status\":\"invalid\",\"exit_code\":2,\"error\":" +
+      server::writeThroughPart(summary_file, "{\"status\":\"invalid\",\"exit_code\":2,\"error\":" +
                                         jsonString(m.problem) + "}\n");
     return 2;
   }
@@ -212,7 +201,7 @@ int run(const std::vector<std::string>& args) {
     std::string line = summary(r);
     line.insert(line.size() - 1, ",\"exit_code\":" + std::to_string(code) + ",\"rows\":" +
                                      std::to_string(rows));
-    if (ec || !fout || !writeAtomically(summary_file, line + "\n")) {
+    if (ec || !fout || !server::writeThroughPart(summary_file, line + "\n")) {
       std::cerr << "flexmbd run: cannot write " << (ec ? out : summary_file) << "\n";
       return 1;
     }

@@ -37,16 +37,8 @@ std::string readText(const fs::path& p) {
   return s.str();
 }
 
-// Through FILE.part and a rename: a reader sees the old file or the new one, never half.
 void writeText(const fs::path& p, const std::string& text) {
-  const fs::path part = p.string() + ".part";
-  {
-    std::ofstream f(part, std::ios::binary | std::ios::trunc);
-    if (!(f << text) || !f.flush()) throw std::runtime_error("cannot write " + part.string());
-  }
-  std::error_code ec;
-  fs::rename(part, p, ec);
-  if (ec) throw std::runtime_error("cannot write " + p.string() + ": " + ec.message());
+  if (!writeThroughPart(p.string(), text)) throw std::runtime_error("cannot write " + p.string());
 }
 
 std::uint64_t folderBytes(const fs::path& dir) {
@@ -67,6 +59,17 @@ long serialIn(const std::string& name) {
 }
 
 }  // namespace
+
+bool writeThroughPart(const std::string& file, const std::string& text) {
+  const std::string part = file + ".part";
+  {
+    std::ofstream f(part, std::ios::binary | std::ios::trunc);
+    if (!(f << text) || !f.flush()) return false;
+  }
+  std::error_code ec;
+  fs::rename(part, file, ec);
+  return !ec;
+}
 
 std::string taskModelText(const spec::Model& model, const std::string& base_dir) {
   spec::Model m = model;

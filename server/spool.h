@@ -21,6 +21,10 @@
 
 namespace flexmbd::server {
 
+// Writes `text` to `file` through FILE.part and a rename: a reader sees the old file or the
+// new one, never half (the task outputs, `flexmbd run --summary`). False when it cannot.
+bool writeThroughPart(const std::string& file, const std::string& text);
+
 // The model file a task runs: `model` as JSON, its modes files named by absolute paths
 // (relative ones are relative to base_dir), so that it runs from any folder.
 std::string taskModelText(const spec::Model& model, const std::string& base_dir);

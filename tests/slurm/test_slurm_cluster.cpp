@@ -161,6 +161,16 @@ int taskPid(const std::string& model_file) {
   return -1;
 }
 
+// taskPid once the task has started (at most 30 s), else -1.
+int waitTaskPid(const std::string& model_file) {
+  int pid = -1;
+  for (int i = 0; i < 300 && pid < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    pid = taskPid(model_file);
+  }
+  return pid;
+}
+
 // A 16-run sweep of the pendulum (step x mass x initial angle).
 const std::string kSweep16 = R"({"model": "pendulum", "set": {"solver.t_end": 0.5},
   "sweep": {"solver.step": [0.001, 0.002], "bodies.ball.mass": [1, 2], "solver.integrator": ["hht", "generalized-alpha"],
@@ -353,11 +363,7 @@ TEST(Slurm, ATaskThatExitsNonZeroAndOneKilledAreBothReportedWithTheirReason) {
   ASSERT_EQ(r->status, 202) << r->body;
   const std::string id = json::parse(r->body)["id"];
   const std::string killed = spool + "/" + id + "/task-1.json";
-  int pid = -1;
-  for (int i = 0; i < 300 && pid < 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    pid = taskPid(killed);
-  }
+  const int pid = waitTaskPid(killed);
   ASSERT_GT(pid, 0) << "task 1 never started";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
@@ -388,11 +394,7 @@ TEST(Slurm, ATaskKilledIsSubmittedAgainWithRetries) {
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 202) << r->body;
   const std::string id = json::parse(r->body)["id"];
-  int pid = -1;
-  for (int i = 0; i < 300 && pid < 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    pid = taskPid(spool + "/" + id + "/task-0.json");
-  }
+  const int pid = waitTaskPid(spool + "/" + id + "/task-0.json");
   ASSERT_GT(pid, 0);
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   const json b = waitBatch(c, id, 120);
