@@ -17,6 +17,24 @@ const char* const kNotConverged = "Newton iteration did not converge";
 constexpr double kRoundoff = 16 * std::numeric_limits<double>::epsilon();
 constexpr double kErrorFloor = 4 * kRoundoff;
 
+// The residual test's margin between the estimated next correction and the tolerance.
+constexpr double kResidualMargin = 1e6;
+// A kept Newton matrix converges linearly: an iterate is accepted when the error the
+// contraction leaves, rho / (1 - rho) times the last correction, is within this share of the
+// tolerance. Adaptive steps hold the Newton tolerance at a tenth of the local error allowed,
+// and a share of 1 keeps the iteration error out of the estimate. A fixed step has no such
+// bound: a matrix factored at the step's own predictor leaves only a quadratic remainder, and
+// with a share of 1 a kept one left up to the tolerance per step, which added up over the
+// steps to the discretization error of a 2e-3 s pendulum step (tests/analysis/test_tradeoff.cpp)
+// and of a converged modal beam (tests/bodies/modal/test_modal_scenes.cpp); a share of 0.01
+// keeps both as with full Newton.
+constexpr double kStaleMarginAdaptive = 1.0;
+constexpr double kStaleMarginFixed = 0.01;
+// A contraction rate measured with the kept matrix is reused, with this safety factor, to
+// accept one correction, for at most kRhoReuse steps before it is measured again.
+constexpr double kRhoSafety = 2.0;
+constexpr int kRhoReuse = 8;
+
 // Two steps are the same (the same Newton matrix) to this relative tolerance.
 bool sameStep(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(a, b); }
 
@@ -25,7 +43,7 @@ bool sameStep(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(a
 Hht::Hht(const IntegratorOptions& o, Scheme scheme)
     : options_(o),
       scheme_(scheme),
-      newton_matrix_(o.rtol > 0 ? NewtonMatrix::AcrossSteps : NewtonMatrix::WithinStep) {
+      newton_matrix_(NewtonMatrix::AcrossSteps) {
   if (scheme_ == Scheme::Hht) {
     alpha_m_ = 0.0;
     alpha_f_ = -options_.alpha;
@@ -48,11 +66,13 @@ void Hht::initialize(Dae& dae, const State& s) {
   xc_ = Eigen::VectorXd::Zero(n);
   solver_ = makeKktSolver(options_.linear_solver);
   solver_->analyze(dae.kkt());
-  Ma_ = CL_ = a_ = q_ = v_ = w_ = wv_ = da_ = e_ = q0_ = Eigen::VectorXd::Zero(n);
-  lambda_ = dl_ = Eigen::VectorXd::Zero(m);
+  Ma_ = CL_ = a_ = q_ = v_ = w_ = wv_ = da_ = e_ = q0_ = a_prev_ = a_start_ = Eigen::VectorXd::Zero(n);
+  lambda_ = dl_ = lambda_prev_ = lambda_start_ = Eigen::VectorXd::Zero(m);
   rhs_ = Eigen::VectorXd::Zero(n + m);
   saved_ = s;
   h_prev_ = factored_h_ = 0.0;
+  rho_ = -1.0;
+  rho_age_ = 0;
   stats_ = IntegratorStats{};
   if (adaptive()) {
     norm_.initialize(dae.coordinateScale(), options_);
@@ -88,6 +108,13 @@ void Hht::prepare(Dae& dae, const State& s, double h) {
   xc_ = (alpha_f_ * s.a - alpha_m_ * x0_) / (1 - alpha_m_);
   a_ = s.a;
   lambda_ = s.lambda;
+  // The Newton start: a and lambda extrapolated linearly from the last two accepted steps
+  // (at a small step the predictor's velocity error is then O(h^3) instead of O(h^2), and a
+  // kept matrix converges in fewer corrections).
+  if (h_prev_ > 0) {
+    a_ += (h / h_prev_) * (s.a - a_prev_);
+    lambda_ += (h / h_prev_) * (s.lambda - lambda_prev_);
+  }
   newtonWeights(dae, s, h);
 }
 
@@ -116,6 +143,7 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
   bool stale = newton_matrix_ == NewtonMatrix::AcrossSteps && sameStep(factored_h_, h);
   bool refactor = !stale;
   int backtracks = 0;
+  double last_ev = std::numeric_limits<double>::infinity();
   for (int it = 0; it < options_.max_iterations + backtracks; ++it) {
     const double norm = residual(dae, s, h);
     // Backtracking: a Newton step that increased the residual is halved (at most 6 times).
@@ -130,6 +158,18 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
       last_reason_ = "non-finite residual";
       return false;
     }
+    // Residual test, beside the correction test below: after a correction, the next one is
+    // about last_err * norm / merit (its share of the residual that remains). Residual and
+    // correction norms weigh the rows differently (a stiff direction's large force error is a
+    // small correction), so the estimate is trusted only with a margin of kResidualMargin: it
+    // recognises the step that one correction solved to round-off (a system linear in its
+    // unknowns, as a modal body's elastic coordinates are, with the matrix at the iterate),
+    // without a second solve.
+    if (it > 0 && backtracks == 0 && std::isfinite(merit) && merit > 0 &&
+        kResidualMargin * (norm / merit) * std::max(last_err, stale ? last_ev : 0.0) <= 1.0) {
+      finish(s, h);
+      return true;
+    }
     merit = norm;
     theta = 1.0;
     // Newton matrix at the iterate, kept for the next iteration while the corrections shrink
@@ -140,6 +180,7 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
     if (factor_now) {
       dae.assembleKkt(a_, lambda_, c);
       factored_h_ = 0.0;
+      rho_ = -1.0;
       stale = false;
       if (!solver_->factorize(dae.kkt())) {
         last_reason_ = "singular Newton matrix (redundant constraints or a singular configuration)";
@@ -154,25 +195,31 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
     lambda_ += dl_;
     const double err = (bk * h * h * da_.cwiseProduct(w_)).lpNorm<Eigen::Infinity>();
     // A matrix from an earlier step converges only linearly, at a rate rho measured from two
-    // corrections with it in this step: then the error left, rho / (1 - rho) times the
-    // velocity correction gamma kappa h da (1/h larger than the position's), must pass too.
+    // corrections with it in this step (or, for the step's first correction, the rate last
+    // measured with it, times kRhoSafety): then the error left, rho / (1 - rho) times the
+    // larger of the position and the velocity correction gamma kappa h da (1/h larger than
+    // the position's), must be within kStaleMargin* of the tolerance too.
     bool converged = err <= 1.0;
-    if (converged && stale) {
+    if (stale) {
       const double ev = (gamma_ * kappa_ * h * da_.cwiseProduct(wv_)).lpNorm<Eigen::Infinity>();
-      const double rho = !factor_now && std::isfinite(last_err) && last_err > 0
-                             ? err / last_err
-                             : 1.0;
-      converged = ev == 0.0 || (rho < 1 && ev * rho / (1 - rho) <= 1.0);
+      const bool measured = std::isfinite(last_err) && last_err > 0;
+      double rho = 1.0;
+      if (measured) {
+        rho = rho_ = err / last_err;
+        rho_age_ = 0;
+      } else if (rho_ >= 0 && rho_age_ < kRhoReuse) {
+        rho = kRhoSafety * rho_;
+      }
+      if (converged)
+        converged = ev == 0.0 || (rho < 1 && std::max(ev, err) * rho / (1 - rho) <=
+                                                 (adaptive() ? kStaleMarginAdaptive : kStaleMarginFixed));
+      if (converged && !measured) ++rho_age_;
+      last_ev = ev;
     }
     refactor = err > 0.2 * last_err;
     last_err = err;
     if (converged) {
-      x1_ = xc_ + kappa_ * a_;
-      s.q = s.q + h * s.v + h * h * ((0.5 - beta_) * x0_ + beta_ * x1_);
-      s.v = s.v + h * ((1 - gamma_) * x0_ + gamma_ * x1_);
-      s.a = a_;
-      s.lambda = lambda_;
-      s.t += h;
+      finish(s, h);
       return true;
     }
   }
@@ -180,9 +227,22 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
   return false;
 }
 
+void Hht::finish(State& s, double h) {
+  a_start_ = s.a;
+  lambda_start_ = s.lambda;
+  x1_ = xc_ + kappa_ * a_;
+  s.q = s.q + h * s.v + h * h * ((0.5 - beta_) * x0_ + beta_ * x1_);
+  s.v = s.v + h * ((1 - gamma_) * x0_ + gamma_ * x1_);
+  s.a = a_;
+  s.lambda = lambda_;
+  s.t += h;
+}
+
 void Hht::accept(double h) {
   x_ = x1_;
   xm_ = x0_;
+  a_prev_ = a_start_;
+  lambda_prev_ = lambda_start_;
   h_prev_ = h;
 }
 

@@ -26,9 +26,11 @@
 // tenth of the local error allowed.
 //
 // Newton matrix: WithinStep refactors at each step's first iteration and when the corrections
-// shrink less than fivefold; AcrossSteps (the default when adaptive) also keeps it from one
-// step to the next while the step is the same, and then converges only when the velocity
-// error left by the linear contraction is within the tolerance too.
+// shrink less than fivefold; AcrossSteps (the default) also keeps it from one step to the next
+// while the step is the same, and then converges only when the velocity error left by the
+// linear contraction is within the tolerance too. Besides the correction test, a residual test
+// accepts an iterate whose residual fell to round-off of the last one (kResidualMargin): one
+// correction solved the step, and no second solve is needed to see it.
 #pragma once
 
 #include "integrators/integrator.h"
@@ -58,8 +60,7 @@ class Hht final : public Integrator, private SubStepper {
   IntegratorStats stats() const override;
   bool adaptive() const override { return options_.rtol > 0; }
 
-  // The Newton matrix policy (default: AcrossSteps when adaptive, WithinStep with a fixed
-  // step). Call before initialize.
+  // The Newton matrix policy (default: AcrossSteps). Call before initialize.
   void setNewtonMatrix(NewtonMatrix p) { newton_matrix_ = p; }
   // Adaptive: the sub-step the controller will try next (s); the last accepted one (s).
   double nextSubStep() const { return stepper_.next(); }
@@ -76,6 +77,8 @@ class Hht final : public Integrator, private SubStepper {
   bool attempt(Dae& dae, State& s, double h);
   // Newton convergence weights w_ (positions) and wv_ (velocities) for a step of h from s.
   void newtonWeights(const Dae& dae, const State& s, double h);
+  // The converged iterate a_, lambda_ as the state at s.t + h (x1_ the Newmark acceleration).
+  void finish(State& s, double h);
   // Keeps the history of an accepted step of h.
   void accept(double h);
   void stepFixed(Dae& dae, State& s, double h);
@@ -100,12 +103,15 @@ class Hht final : public Integrator, private SubStepper {
   double h_prev_ = 0.0;     // the last accepted step (0: none yet)
   double call_ = 0.0;       // adaptive: the interval of the current call (s)
   double factored_h_ = 0.0; // the step of the factored Newton matrix (0: none usable)
+  double rho_ = -1.0;       // the contraction rate last measured with it (< 0: none yet)
+  int rho_age_ = 0;         // steps accepted on rho_ since it was measured
   std::unique_ptr<KktSolver> solver_;
   IntegratorStats stats_;
   ErrorNorm norm_;
   StepRule rule_{0.5, 2.0, 0.2, true};
   AdaptiveStepper stepper_;
   Eigen::VectorXd Ma_, CL_, rhs_, a_, lambda_, q_, v_, w_, wv_, da_, dl_, e_, q0_;
+  Eigen::VectorXd a_prev_, lambda_prev_, a_start_, lambda_start_;
   State saved_;
   const char* last_reason_ = "";  // why the last attempt failed
   // The failure message of the last attempt.

@@ -265,8 +265,11 @@ TEST(HhtModifiedNewton, FewerFactorizationsAndTheAnswerOfFullNewton) {
       const std::string what = std::string(scheme == Hht::Scheme::Hht ? "hht" : "generalized-alpha") +
                                " rtol " + std::to_string(rtol);
       EXPECT_EQ(full.stats.factorizations, full.stats.newton_iterations) << what;
-      EXPECT_LT(kept.stats.factorizations, kept.stats.steps / 5) << what;
-      EXPECT_LT(kept.stats.newton_iterations, 1.25 * full.stats.newton_iterations) << what;
+      // A fixed step asks the kept matrix for a hundredth of the tolerance (hht.cpp,
+      // kStaleMarginFixed): more iterations, each an evaluation and a solve only.
+      EXPECT_LT(kept.stats.factorizations, kept.stats.steps / (rtol > 0 ? 5 : 3)) << what;
+      EXPECT_LT(kept.stats.newton_iterations, (rtol > 0 ? 1.25 : 1.8) * full.stats.newton_iterations)
+          << what;
       EXPECT_LT((kept.q - full.q).lpNorm<Eigen::Infinity>(), 500 * 1e-8) << what;
       EXPECT_LT((kept.v - full.v).lpNorm<Eigen::Infinity>(),
                 0.05 * (full.v - fine.v).lpNorm<Eigen::Infinity>())
