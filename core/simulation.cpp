@@ -1,5 +1,7 @@
 #include "simulation.h"
 
+#include <chrono>
+
 #include <cmath>
 #include <ctime>
 #include <sstream>
@@ -93,7 +95,7 @@ std::unique_ptr<Simulation> Simulation::create(std::shared_ptr<const Model> comp
   std::unique_ptr<Simulation> sim(new Simulation());
   sim->model_ = model;
   sim->compiled_ = std::move(compiled);
-  sim->data_ = std::make_unique<Data>(*sim->compiled_);
+  sim->data_ = std::make_unique<Data>(*sim->compiled_, model.solver.threads);
   sim->system_ = std::make_unique<SystemDae>(*sim->compiled_, *sim->data_);
   sim->sensors_ = std::make_unique<SensorSet>(model, *sim->compiled_, errors);
   if (errors.size() > before) return nullptr;
@@ -128,11 +130,16 @@ std::string Simulation::divergence(double energy) const {
 
 RunResult Simulation::run(const RowCallback& onRow, const ProgressCallback& progress,
                           const std::atomic<bool>* cancel, const StopLimits& limits) {
-  const double cpu0 = threadCpuSeconds();
+  ThreadPool* pool = data_->pool.get();
+  const auto cpu = [pool] { return threadCpuSeconds() + (pool ? pool->workerCpuSeconds() : 0.0); };
+  const double cpu0 = cpu();
+  const auto wall0 = std::chrono::steady_clock::now();
   StopScope stop(cancel, limits);
   RunResult r = model_.solver.analysis == "static" ? runStatic(onRow)
                                                    : runDynamic(onRow, progress, stop);
-  r.cpu_s = threadCpuSeconds() - cpu0;
+  r.cpu_s = cpu() - cpu0;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.threads = pool ? pool->size() : 1;
   return r;
 }
 

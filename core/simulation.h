@@ -26,7 +26,9 @@ struct RunResult {
   std::string status = "ok";  // "ok", "failed", "cancelled"
   std::string error;          // why it failed, with the time
   double t = 0.0;             // s, time reached
-  double cpu_s = 0.0;         // CPU time of the run (thread), s
+  double cpu_s = 0.0;         // CPU time of the run (its thread and its pool's workers), s
+  double wall_s = 0.0;        // wall-clock time of the run, s
+  int threads = 1;            // threads of its element loops (solver.threads)
   double output_step = 0.0;   // s, sampling interval used
   double step = 0.0;          // s, step used (t_end / steps)
   IntegratorStats stats;

@@ -79,7 +79,8 @@ std::string summary(const RunResult& r) {
   std::ostringstream s;
   const double rtf = r.cpu_s > 0 ? r.t / r.cpu_s : 0.0;
   s << "{\"status\":" << jsonString(r.status) << ",\"steps\":" << r.stats.steps
-    << ",\"cpu_s\":" << io::formatNumber(r.cpu_s) << ",\"t\":" << io::formatNumber(r.t)
+    << ",\"cpu_s\":" << io::formatNumber(r.cpu_s) << ",\"wall_s\":" << io::formatNumber(r.wall_s)
+    << ",\"threads\":" << r.threads << ",\"t\":" << io::formatNumber(r.t)
     << ",\"rtf\":" << io::formatNumber(rtf) << ",\"step\":" << io::formatNumber(r.step)
     << ",\"rejected\":" << r.stats.rejected
     << ",\"newton_iterations\":" << r.stats.newton_iterations

@@ -48,6 +48,7 @@ const Table<spec::Solver>& solverTable() {
       number("tolerance", &Solver::tolerance, positive()),
       choice("linear_solver", &Solver::linear_solver, {"klu", "umfpack"}),
       number("max_constraint_violation", &Solver::max_constraint_violation, positive()),
+      integer("threads", &Solver::threads, atLeast(0)),
   };
   return table;
 }

@@ -299,6 +299,7 @@ Json solverJson(const spec::Solver& s) {
   j["tolerance"] = s.tolerance;
   j["linear_solver"] = s.linear_solver;
   j["max_constraint_violation"] = s.max_constraint_violation;
+  j["threads"] = s.threads;
   return j;
 }
 

@@ -2,7 +2,11 @@
 
 namespace flexmbd {
 
-Data::Data(const Model& model) {
+Data::Data(const Model& model, int threads) {
+  if (threads == 0) threads = ThreadPool::hardwareThreads();
+  bool large = false;
+  for (const auto& b : model.bodies) large = large || b->matrixBlocks().size() >= kParallelBlocks;
+  if (threads > 1 && large) pool = std::make_unique<ThreadPool>(threads);
   const int n = model.n, m = model.m;
   q = v = Q = VecX::Zero(n);
   phi = phi_t = gamma = VecX::Zero(m);
@@ -26,6 +30,7 @@ Data::Data(const Model& model) {
     for (const auto& idx : b->matrixBlocks()) blocks.push_back(MatX::Zero(idx.size(), idx.size()));
     body_blocks.push_back(std::move(blocks));
     body_ws.push_back(b->makeWorkspace());
+    body_ws.back()->pool = pool.get();
   }
   kkt = model.pattern.structure();
   inactive_local.assign(model.constraints.size(), {});

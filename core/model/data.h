@@ -9,11 +9,15 @@
 #include <vector>
 
 #include "model/model.h"
+#include "util/thread_pool.h"
 
 namespace flexmbd {
 
 struct Data {
-  explicit Data(const Model& model);
+  // threads: for the element loops of large bodies (0: the machine's hardware threads); the
+  // pool is started only when a body has at least kParallelBlocks element blocks.
+  explicit Data(const Model& model, int threads = 1);
+  static constexpr size_t kParallelBlocks = 64;
 
   // Evaluation point of the last evaluate().
   double t = 0.0;  // s
@@ -38,6 +42,9 @@ struct Data {
 
   // KKT values in model.pattern's structure ((n + m) square).
   SparseMatrix kkt;
+
+  // The run's threads (null: this thread only); every body workspace points to it.
+  std::unique_ptr<ThreadPool> pool;
 
   // State of this run.
   double load_factor = 1.0;        // scales gravity and applied loads (static load stepping)

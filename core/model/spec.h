@@ -205,6 +205,7 @@ struct Solver {
   double tolerance = 1e-8;       // Newton: scaled correction norm
   std::string linear_solver = "klu";  // "klu", "umfpack"
   double max_constraint_violation = 1e-2;  // divergence bound on |Phi| (m or rad)
+  int threads = 0;  // threads of a run's element loops (0: the machine's hardware threads)
 };
 
 struct Model {

@@ -6,8 +6,12 @@
 
 namespace flexmbd {
 
+class ThreadPool;
+
 struct Workspace {
   virtual ~Workspace() = default;
+  // The run's threads for an element's own loops (Data sets it; null: this thread only).
+  ThreadPool* pool = nullptr;
 };
 
 }  // namespace flexmbd

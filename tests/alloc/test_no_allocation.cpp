@@ -160,3 +160,36 @@ INSTANTIATE_TEST_SUITE_P(Registered, NoAllocation,
 
 }  // namespace
 }  // namespace flexmbd
+
+namespace flexmbd {
+namespace {
+
+// The element loops on two threads (solver.threads = 2): a step on the pool allocates nothing
+// either (the loop state lives on the caller's stack, the slots in the body's workspace).
+TEST(NoAllocationThreaded, ElementLoopsOnThePoolDoNotAllocate) {
+  auto sim = test::build(R"({"bodies": [
+      {"name": "cable", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
+       "section": {"shape": "rectangle", "width": 0.01, "height": 0.01},
+       "material": {"density": 7800, "youngs_modulus": 2e11, "damping": {"stiffness_proportional": 1e-5}},
+       "formulation": {"type": "ancf-cable", "elements": 256}},
+      {"name": "sheet", "type": "plate", "origin": [0, 0, -1], "u": [0.3, 0, 0], "v": [0, 0.3, 0],
+       "thickness": 0.001, "material": {"density": 7800, "youngs_modulus": 2e11},
+       "formulation": {"type": "ancf-plate", "elements": [8, 8]}}],
+    "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "cable", "s": 0}, "b": {"body": "ground"}},
+               {"name": "pin", "type": "spherical", "a": {"body": "sheet", "uv": [0, 0]}, "b": {"body": "ground"}}],
+    "solver": {"integrator": "hht", "step": 1e-3, "threads": 2}})");
+  ASSERT_NE(sim->data().pool, nullptr);
+  for (const std::string name : {"hht", "generalized-alpha"}) {
+    auto integrator = makeIntegrator(name, IntegratorOptions{});
+    State s;
+    consistentInitialConditions(sim->system(), s, "klu");
+    integrator->initialize(sim->system(), s);
+    for (int i = 0; i < 10; ++i) integrator->step(sim->system(), s, 1e-3);
+    const long before = g_mallocs.load();
+    for (int i = 0; i < 30; ++i) integrator->step(sim->system(), s, 1e-3);
+    EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 30 threaded steps of " << name;
+  }
+}
+
+}  // namespace
+}  // namespace flexmbd

@@ -4,9 +4,12 @@
 // analytic tangent) and Rayleigh damping -(alpha M + beta K(q)) v.
 #pragma once
 
+#include <algorithm>
+#include <memory>
 #include <vector>
 
 #include "bodies/formulation.h"
+#include "util/thread_pool.h"
 #include "math/euler.h"
 
 namespace flexmbd {
@@ -34,44 +37,57 @@ class ElementAssembly {
     return out;
   }
 
-  // Gravity, elastic and damping forces.
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q) const {
-    MatE K;
-    for (size_t e = 0; e < coords_.size(); ++e) {
-      VecE Qe;
-      for (int i = 0; i < NV; ++i) Qe.template segment<3>(3 * i) = gravity_[i] * g;
-      if (beta_ != 0.0) K.setZero();
-      element_.addForce(gather(q, e), Qe, beta_ != 0.0 ? &K : nullptr, 1.0);
-      if (alpha_ != 0.0 || beta_ != 0.0) {
-        const VecE ve = gather(v, e);
-        Qe -= alpha_ * massTimes(ve);
-        if (beta_ != 0.0) Qe.noalias() -= beta_ * K * ve;
+  // Gravity, elastic and damping forces. Each element's force goes to its slot of Qe (on the
+  // pool's threads when given), and the slots are added into Q in element order: the same sums
+  // in the same order for any number of threads.
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q, ThreadPool* pool,
+                 std::vector<VecE>& Qe) const {
+    parallelFor(pool, size(), grain(), [&](int begin, int end) {
+      MatE K;
+      for (int e = begin; e < end; ++e) {
+        VecE& f = Qe[e];
+        for (int i = 0; i < NV; ++i) f.template segment<3>(3 * i) = gravity_[i] * g;
+        if (beta_ != 0.0) K.setZero();
+        element_.addForce(gather(q, e), f, beta_ != 0.0 ? &K : nullptr, 1.0);
+        if (alpha_ != 0.0 || beta_ != 0.0) {
+          const VecE ve = gather(v, e);
+          f -= alpha_ * massTimes(ve);
+          if (beta_ != 0.0) f.noalias() -= beta_ * K * ve;
+        }
       }
-      scatterAdd(Qe, e, Q);
-    }
+    });
+    for (int e = 0; e < size(); ++e) scatterAdd(Qe[e], e, Q);
   }
 
-  void addMassTimes(const CRefVec& a, RefVec out) const {
-    for (size_t e = 0; e < coords_.size(); ++e) scatterAdd(massTimes(gather(a, e)), e, out);
+  void addMassTimes(const CRefVec& a, RefVec out, ThreadPool* pool, std::vector<VecE>& Ma) const {
+    parallelFor(pool, size(), 4 * grain(), [&](int begin, int end) {
+      for (int e = begin; e < end; ++e) Ma[e] = massTimes(gather(a, e));
+    });
+    for (int e = 0; e < size(); ++e) scatterAdd(Ma[e], e, out);
   }
+
+  int size() const { return static_cast<int>(coords_.size()); }
 
   // (cM + cC alpha) M_e + (cK + cC beta) K_e per element; the q-derivative of the damping
   // force beta K(q) v is left out of the Newton matrix (it changes convergence, not results).
   void addIterationMatrix(const CRefVec& q, double cM, double cK, double cC,
-                          std::vector<MatX>& blocks) const {
+                          std::vector<MatX>& blocks, ThreadPool* pool) const {
     const double cm = cM + cC * alpha_, ck = cK + cC * beta_;
-    MatE K;
-    VecE unused = VecE::Zero();
-    for (size_t e = 0; e < coords_.size(); ++e) {
-      Eigen::Ref<MatX> B = blocks[e];
-      for (int i = 0; i < NV; ++i)
-        for (int j = 0; j < NV; ++j)
-          if (m_(i, j) != 0.0) B.block<3, 3>(3 * i, 3 * j).diagonal().array() += cm * m_(i, j);
-      if (ck == 0.0) continue;
-      K.setZero();
-      element_.addForce(gather(q, e), unused, &K, ck);
-      B += K;
-    }
+    // Each element writes its own block: no sums across elements here.
+    parallelFor(pool, size(), std::max(1, grain() / 4), [&](int begin, int end) {
+      MatE K;
+      VecE unused = VecE::Zero();
+      for (int e = begin; e < end; ++e) {
+        Eigen::Ref<MatX> B = blocks[e];
+        for (int i = 0; i < NV; ++i)
+          for (int j = 0; j < NV; ++j)
+            if (m_(i, j) != 0.0) B.block<3, 3>(3 * i, 3 * j).diagonal().array() += cm * m_(i, j);
+        if (ck == 0.0) continue;
+        K.setZero();
+        element_.addForce(gather(q, e), unused, &K, ck);
+        B += K;
+      }
+    });
   }
 
   double kineticEnergy(const CRefVec& v) const {
@@ -99,6 +115,10 @@ class ElementAssembly {
   }
 
  private:
+  // Elements per piece of a parallel loop: about 16k multiply-adds of the tangent's size (113
+  // cable, 28 beam, 7 plate elements), so that a piece outweighs handing it to a thread.
+  static constexpr int grain() { return std::max(1, 16384 / (9 * NV * NV)); }
+
   VecE massTimes(const VecE& x) const {
     VecE out = VecE::Zero();
     for (int i = 0; i < NV; ++i)
@@ -165,18 +185,27 @@ class ElementBody : public Body {
   using Body::addMassTimes;
   using Body::kineticEnergy;
   using Body::strainEnergy;
-  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
-                 Workspace&) const override {
-    elements_.addForces(q, v, g, Q);
+  // Per-element slots of the element loops (one per element, for one Data).
+  struct ElementWorkspace : Workspace {
+    std::vector<typename ElementAssembly<Element, NV>::VecE> slots;
+  };
+  std::unique_ptr<Workspace> makeWorkspace() const override {
+    auto ws = std::make_unique<ElementWorkspace>();
+    ws->slots.resize(elements_.size());
+    return ws;
   }
-  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out, Workspace&) const override {
-    elements_.addMassTimes(a, out);
+  void addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec Q,
+                 Workspace& ws) const override {
+    elements_.addForces(q, v, g, Q, ws.pool, static_cast<ElementWorkspace&>(ws).slots);
+  }
+  void addMassTimes(const CRefVec&, const CRefVec& a, RefVec out, Workspace& ws) const override {
+    elements_.addMassTimes(a, out, ws.pool, static_cast<ElementWorkspace&>(ws).slots);
   }
   std::vector<std::vector<int>> matrixBlocks() const override { return elements_.coordinates(); }
   void addIterationMatrix(const CRefVec& q, const CRefVec&, const CRefVec&, const Vec3&,
                           double cM, double cK, double cC,
-                          std::vector<MatX>& blocks, Workspace&) const override {
-    elements_.addIterationMatrix(q, cM, cK, cC, blocks);
+                          std::vector<MatX>& blocks, Workspace& ws) const override {
+    elements_.addIterationMatrix(q, cM, cK, cC, blocks, ws.pool);
   }
   double kineticEnergy(const CRefVec&, const CRefVec& v, Workspace&) const override {
     return elements_.kineticEnergy(v);
