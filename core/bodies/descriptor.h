@@ -17,10 +17,18 @@
 
 namespace flexmbd {
 
-// What a body's construction may need from the rest of the model: the points where joints
-// and forces attach to it ((s, 0) on beams, (u, v) on plates), for Craig-Bampton modes.
+// A point where a joint or force attaches to a body: (s, 0) on beams, (u, v) on plates, and
+// whether that element uses the marker's orientation (frame axes, a torque, the angular
+// velocity) or only its position (a spherical joint, a point force, a spring).
+struct Attachment {
+  std::array<double, 2> at{};
+  bool rotations = true;
+};
+
+// What a body's construction may need from the rest of the model: its attachments, for
+// Craig-Bampton modes (one per joint or force side on the body; a point may repeat).
 struct BodyContext {
-  std::vector<std::array<double, 2>> attachments;
+  std::vector<Attachment> attachments;
 };
 
 // How the page draws a body from the streamed q (interfaces.md, the scene message): `kind`

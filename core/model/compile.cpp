@@ -181,16 +181,56 @@ void addForce(Builder& s, const spec::Model& model, const spec::Force& f) {
   }
 }
 
-// Where joints and forces attach to body `name`: (s, 0) on beams, (u, v) on plates.
+// Whether a joint uses the orientation of its marker on side a (`side_a`) or b: not a
+// spherical or distance joint (positions only), nor side a of an inline, an inplane or a
+// translational motion (a's point against b's axes).
+bool jointUsesOrientation(const spec::Joint& j, bool side_a) {
+  using spec::JointType;
+  switch (j.type) {
+    case JointType::Spherical:
+    case JointType::Distance:
+    case JointType::Gear:     // relates other joints' points, none of its own
+    case JointType::Coupler:
+      return false;
+    case JointType::Inline:
+    case JointType::Inplane:
+      return !side_a;
+    case JointType::Motion:
+      return !side_a || j.dof.size() == 2;  // "rx": a's axes too
+    default:
+      return true;
+  }
+}
+
+// Whether a force uses the orientation of its marker at `p` (one of its points): torques,
+// rotational springs and bushings do; a contact on the plane's side (its normal), and on the
+// sphere's side under friction (the sphere's spin); point forces and springs do not.
+bool forceUsesOrientation(const spec::Force& f, const spec::PointRef& p) {
+  using spec::ForceType;
+  switch (f.type) {
+    case ForceType::PointForce:
+    case ForceType::SpringDamper:
+      return false;
+    case ForceType::Contact:
+      return &p == &f.b || f.friction > 0;
+    default:
+      return true;
+  }
+}
+
+// Where joints and forces attach to body `name`: (s, 0) on beams, (u, v) on plates, and
+// whether the element there uses the marker's orientation.
 BodyContext contextOf(const spec::Model& model, const spec::Body& body) {
   BodyContext c;
-  const auto add = [&](const spec::PointRef& p) {
+  const auto add = [&](const spec::PointRef& p, bool rotations) {
     if (p.body != body.name) return;
-    if (p.s) c.attachments.push_back({*p.s, 0.0});
-    if (p.uv) c.attachments.push_back(*p.uv);
+    if (p.s) c.attachments.push_back({{*p.s, 0.0}, rotations});
+    if (p.uv) c.attachments.push_back({*p.uv, rotations});
   };
-  for (const auto& j : model.joints) add(j.a), add(j.b);
-  for (const auto& f : model.forces) add(f.at), add(f.a), add(f.b);
+  for (const auto& j : model.joints)
+    add(j.a, jointUsesOrientation(j, true)), add(j.b, jointUsesOrientation(j, false));
+  for (const auto& f : model.forces)
+    for (const spec::PointRef* p : {&f.at, &f.a, &f.b}) add(*p, forceUsesOrientation(f, *p));
   return c;
 }
 

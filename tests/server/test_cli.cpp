@@ -212,18 +212,22 @@ TEST(Cli, CheckPrintsCoordinatesAndConstraints) {
 }
 
 TEST(Cli, ModesPrintsTheKeptFrequencies) {
-  // seed-modal-beam: 4 fixed-interface + 18 constraint modes - 6 rigid = 16 kept, ascending;
-  // the lowest is the free-free first bending mode, (4.730^2 / 2 pi L^2) sqrt(EI / rho A) =
-  // 13.32 Hz (Euler-Bernoulli, Blevins Table 8-1), which the Craig-Bampton set reproduces.
+  // seed-modal-beam: 4 fixed-interface + 10 constraint modes (3 translations at each of the
+  // two pins and the load point, whose orientation is not used, and the spin about the axis)
+  // - 6 rigid = 8 kept, ascending; the lowest is the free-free first bending mode,
+  // (4.730^2 / 2 pi L^2) sqrt(EI / rho A) = 13.32 Hz (Euler-Bernoulli, Blevins Table 8-1),
+  // which the Craig-Bampton set reproduces to 0.4 % (a Ritz bound from above).
   const Result r = runCli("modes " + kModels + "/seed-modal-beam.json beam");
   ASSERT_EQ(r.code, 0) << r.err;
   std::istringstream in(r.out);
   std::vector<double> f;
   for (double x; in >> x;) f.push_back(x);
-  ASSERT_EQ(f.size(), 16u) << r.out;
+  ASSERT_EQ(f.size(), 8u) << r.out;
   EXPECT_TRUE(std::is_sorted(f.begin(), f.end()));
   const double EI = 207e9 * 0.1 * 1e-6 / 12, rhoA = 7.7;
-  EXPECT_NEAR(f[0], 4.730041 * 4.730041 / (2 * M_PI * 4) * std::sqrt(EI / rhoA), 0.01);
+  const double f1 = 4.730041 * 4.730041 / (2 * M_PI * 4) * std::sqrt(EI / rhoA);
+  EXPECT_GE(f[0], f1 * (1 - 1e-4));
+  EXPECT_NEAR(f[0] / f1, 1.0, 5e-3);
   EXPECT_NE(r.err.find("Craig-Bampton"), std::string::npos) << r.err;
   // A body that is not modal, and a body that does not exist: exit 2 with the reason.
   const Result rigid = runCli("modes " + kModels + "/slider-crank.json rod");

@@ -12,6 +12,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "bodies/ancf/hermite.h"
+#include "bodies/modal/craig_bampton.h"
 #include "bodies/modal/eigen_modes.h"
 #include "math/gauss_legendre.h"
 #include "util/stop.h"
@@ -89,6 +90,9 @@ void validate(const BeamModalInput& in) {
   for (double s : in.interface_s)
     require(s >= -kSlack && s <= 1 + kSlack,
             "interface station s = " + std::to_string(s) + " is outside [0, 1]");
+  require(in.interface_rotations.empty() ||
+              in.interface_rotations.size() == in.interface_s.size(),
+          "interface_rotations must be empty or have one flag per interface station");
 }
 
 // Node stations: fe_elements equal elements, plus a node at every interface station.
@@ -105,17 +109,27 @@ std::vector<double> nodeStations(const BeamModalInput& in) {
   return merged;
 }
 
-// The node of each interface station (sorted, unique).
-std::vector<int> interfaceNodes(const BeamModalInput& in, const std::vector<double>& s) {
-  std::vector<int> nodes;
-  for (double si : in.interface_s) {
-    const double c = std::clamp(si, 0.0, 1.0);
-    auto it = std::lower_bound(s.begin(), s.end(), c - kMergeTol);
-    nodes.push_back(static_cast<int>(it - s.begin()));
+// The node of each interface station (sorted, unique), and whether a station there needs its
+// rotations.
+void interfaceNodes(const BeamModalInput& in, BeamFeModel& fe) {
+  std::vector<std::pair<int, bool>> at;
+  for (size_t i = 0; i < in.interface_s.size(); ++i) {
+    const double c = std::clamp(in.interface_s[i], 0.0, 1.0);
+    auto it = std::lower_bound(fe.s.begin(), fe.s.end(), c - kMergeTol);
+    const bool rot = in.interface_rotations.empty() || in.interface_rotations[i];
+    at.emplace_back(static_cast<int>(it - fe.s.begin()), rot);
   }
-  std::sort(nodes.begin(), nodes.end());
-  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-  return nodes;
+  std::sort(at.begin(), at.end());
+  fe.interface_nodes.clear();
+  fe.interface_rotations.clear();
+  for (const auto& [node, rot] : at) {
+    if (!fe.interface_nodes.empty() && fe.interface_nodes.back() == node) {
+      fe.interface_rotations.back() |= rot;
+      continue;
+    }
+    fe.interface_nodes.push_back(node);
+    fe.interface_rotations.push_back(rot);
+  }
 }
 
 // Element stiffness and consistent mass by the 4-point rule.
@@ -219,12 +233,13 @@ struct Partition {
   int ni = 0, nb = 0;
 };
 
+// The interface: translations of the interface nodes, rotations where needed (craig_bampton.h).
 Partition partition(const BeamFeModel& fe) {
   const int n = static_cast<int>(fe.K.rows());
   Partition p;
   p.boundary.assign(n, 0);
-  for (int node : fe.interface_nodes)
-    for (int k = 0; k < 6; ++k) p.boundary[6 * node + k] = 1;
+  for (int d : interfaceDofs(fe.interface_nodes, fe.interface_rotations, rigidModes(fe)))
+    p.boundary[d] = 1;
   p.local.resize(n);
   for (int d = 0; d < n; ++d) p.local[d] = p.boundary[d] ? p.nb++ : p.ni++;
   return p;
@@ -343,7 +358,7 @@ std::vector<MassPoint> massPoints(const BeamFeModel& fe, const BeamModalInput& i
 // at(s, v): the element's own shape functions at station s (v unused).
 std::function<ModalPoint(double, double)> shapeField(const BeamFeModel& fe, const MatrixXd& V) {
   auto data = std::make_shared<const std::pair<BeamFeModel, MatrixXd>>(
-      BeamFeModel{fe.s, fe.x, {}, SpMat(), SpMat()}, V);
+      BeamFeModel{fe.s, fe.x, {}, {}, SpMat(), SpMat()}, V);
   return [data](double s, double) {
     if (!(s >= -kSlack && s <= 1 + kSlack))
       throw std::invalid_argument("beam mode shapes: s = " + std::to_string(s) +
@@ -387,7 +402,7 @@ BeamFeModel beamFeModel(const BeamModalInput& in) {
   validate(in);
   BeamFeModel fe;
   fe.s = nodeStations(in);
-  fe.interface_nodes = interfaceNodes(in, fe.s);
+  interfaceNodes(in, fe);
   const int nn = static_cast<int>(fe.s.size()), n = 6 * nn;
   require(in.modes >= 1 && in.modes <= n - 6,
           "modes = " + std::to_string(in.modes) + " must be in [1, " + std::to_string(n - 6) +

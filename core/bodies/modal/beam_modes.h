@@ -28,13 +28,18 @@ struct BeamModalInput {
   // craig-bampton: stations s in [0, 1] (s = 0 at x = -L/2) where joints and forces attach.
   // They become FE nodes in either mode set.
   std::vector<double> interface_s;
+  // Per station: whether what attaches there uses the marker's orientation (its 3 rotations
+  // are interface dofs too) or only its position (3 translations). Empty: all rotations.
+  std::vector<bool> interface_rotations;
 };
 
 // Mass-normalized modes (Phi^T M Phi = I, Kaa = diag(omega^2), omega in rad/s), signs
 // deterministic:
 // "free": the `modes` lowest free-free elastic modes (the 6 rigid-body modes dropped);
 // "craig-bampton": `modes` fixed-interface modes (fewer if the interior has fewer dofs) plus
-// one static constraint mode per dof of the nodes at interface_s, orthonormalized by the
+// one static constraint mode per interface dof of the nodes at interface_s (translations, and
+// rotations where interface_rotations says so or the rigid motions need them:
+// craig_bampton.h), orthonormalized by the
 // reduced eigenproblem, rigid-body modes dropped, the `modes` lowest kept (the free set when
 // interface_s is empty, said in the description).
 // Elastic modes satisfy the mean-axis conditions (M-orthogonal to rigid motion). Mass points:
@@ -43,7 +48,8 @@ struct BeamModalInput {
 // std::invalid_argument outside, 1e-12 slack). Dense eigensolver up to 600 dofs, sparse
 // shift-invert Lanczos above.
 // Throws std::invalid_argument on bad input (non-positive length, stiffness or mass, no
-// elements, modes outside [1, dofs - 6], unknown mode_set, s outside [0, 1]), and
+// elements, modes outside [1, dofs - 6], unknown mode_set, s outside [0, 1], a rotation flag
+// count that is neither 0 nor that of interface_s), and
 // std::runtime_error if the model turns out not to be free (rigid-body modes not found).
 ModalBasis beamModes(const BeamModalInput& in);
 
@@ -52,6 +58,7 @@ struct BeamFeModel {
   std::vector<double> s;             // node stations in [0, 1], ascending (s = 0 at x = -L/2)
   std::vector<double> x;             // node positions along the axis (m): x = (s - 1/2) L
   std::vector<int> interface_nodes;  // nodes at interface_s (sorted, unique)
+  std::vector<char> interface_rotations;  // per interface node: a station there needs rotations
   // 6 nodes x 6 nodes, dof 6 k + (ux, uy, uz, theta_x, theta_y, theta_z) of node k:
   // stiffness (N/m, N, N m) and consistent mass (kg, kg m, kg m^2).
   Eigen::SparseMatrix<double> K, M;

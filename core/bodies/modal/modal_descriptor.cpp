@@ -61,7 +61,10 @@ BeamModalInput beamModalInput(const spec::Body& b, const BodyContext& context) {
   in.fe_elements = b.formulation.fe_elements;
   in.modes = std::max(1, b.formulation.modes);
   in.mode_set = b.formulation.mode_set;
-  for (const auto& at : context.attachments) in.interface_s.push_back(at[0]);
+  for (const Attachment& at : context.attachments) {
+    in.interface_s.push_back(at.at[0]);
+    in.interface_rotations.push_back(at.rotations);
+  }
   return in;
 }
 
@@ -78,7 +81,10 @@ PlateModalInput plateModalInput(const spec::Body& b, const BodyContext& context)
   in.fe_nv = b.formulation.fe_elements_uv[1];
   in.modes = std::max(1, b.formulation.modes);
   in.mode_set = b.formulation.mode_set;
-  in.interface_uv = context.attachments;
+  for (const Attachment& at : context.attachments) {
+    in.interface_uv.push_back(at.at);
+    in.interface_rotations.push_back(at.rotations);
+  }
   return in;
 }
 
@@ -129,7 +135,8 @@ std::unique_ptr<Body> make(const spec::Body& b, const BodyContext& context,
     // Support station: the attachment point, the middle of the extreme ones, or the centroid.
     const double L = (specVec(b.to) - specVec(b.from)).norm();
     double lo = 1, hi = 0;
-    for (const auto& at : context.attachments) lo = std::min(lo, at[0]), hi = std::max(hi, at[0]);
+    for (const Attachment& at : context.attachments)
+      lo = std::min(lo, at.at[0]), hi = std::max(hi, at.at[0]);
     const double x_s = lo <= hi ? (0.5 * (lo + hi) - 0.5) * L : 0.0;
     double A, Iy, Iz;
     sectionProperties(b.section, A, Iy, Iz);

@@ -11,6 +11,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "bodies/ancf/adini.h"
+#include "bodies/modal/craig_bampton.h"
 #include "bodies/modal/eigen_modes.h"
 #include "math/gauss_legendre.h"
 #include "util/stop.h"
@@ -191,6 +192,9 @@ void validateModes(const PlateModalInput& in) {
     for (double s : uv)
       if (!(s >= -1e-12 && s <= 1 + 1e-12))
         throw std::invalid_argument("plate modes: interface point outside [0, 1]^2");
+  if (!in.interface_rotations.empty() && in.interface_rotations.size() != in.interface_uv.size())
+    throw std::invalid_argument(
+        "plate modes: interface_rotations must be empty or have one flag per interface point");
   if (in.modes + 6 > 6 * (in.fe_nu + 1) * (in.fe_nv + 1))
     throw std::invalid_argument("plate modes: more modes than the FE model has");
 }
@@ -262,14 +266,23 @@ VecX freeModes(const PlateModalInput& in, const Grid& g, const SpMat& K, const S
 }
 
 // The FE node nearest each interface point (each coordinate rounded to the grid), without
-// repeats, in the order given.
-std::vector<int> interfaceNodes(const PlateModalInput& in, const Grid& g) {
+// repeats, in the order given; and whether a point there needs the node's rotations.
+std::vector<int> interfaceNodes(const PlateModalInput& in, const Grid& g,
+                                std::vector<char>& rotations) {
   std::vector<int> nodes;
-  for (const auto& uv : in.interface_uv) {
+  rotations.clear();
+  for (size_t k = 0; k < in.interface_uv.size(); ++k) {
+    const auto& uv = in.interface_uv[k];
     const int i = static_cast<int>(std::lround(std::clamp(uv[0], 0.0, 1.0) * g.nu));
     const int j = static_cast<int>(std::lround(std::clamp(uv[1], 0.0, 1.0) * g.nv));
-    if (std::find(nodes.begin(), nodes.end(), g.node(i, j)) == nodes.end())
-      nodes.push_back(g.node(i, j));
+    const char rot = in.interface_rotations.empty() || in.interface_rotations[k];
+    const auto it = std::find(nodes.begin(), nodes.end(), g.node(i, j));
+    if (it != nodes.end()) {
+      rotations[it - nodes.begin()] |= rot;
+      continue;
+    }
+    nodes.push_back(g.node(i, j));
+    rotations.push_back(rot);
   }
   return nodes;
 }
@@ -283,14 +296,13 @@ SpMat selection(int n, const std::vector<int>& dofs) {
   return S;
 }
 
-// Craig-Bampton basis [fixed-interface modes, constraint modes] of the given interface nodes
-// (all 6 dofs each): T = S_i [Phi_i, -K_ii^-1 K_ib] + S_b [0, I].
-MatX craigBamptonBasis(const SpMat& K, const SpMat& M, const std::vector<int>& bnodes,
+// Craig-Bampton basis [fixed-interface modes, constraint modes] of the given interface dofs:
+// T = S_i [Phi_i, -K_ii^-1 K_ib] + S_b [0, I].
+MatX craigBamptonBasis(const SpMat& K, const SpMat& M, const std::vector<int>& interface,
                        int count) {
   const int n = static_cast<int>(K.rows());
   std::vector<bool> is_b(n, false);
-  for (int node : bnodes)
-    for (int k = 0; k < 6; ++k) is_b[6 * node + k] = true;
+  for (int d : interface) is_b[d] = true;
   std::vector<int> idof, bdof;
   for (int d = 0; d < n; ++d) (is_b[d] ? bdof : idof).push_back(d);
   if (count > static_cast<int>(idof.size()))
@@ -314,8 +326,8 @@ MatX craigBamptonBasis(const SpMat& K, const SpMat& M, const std::vector<int>& b
 // rigid modes dropped and all the others kept (`count` fixed-interface modes plus the
 // constraint modes, less 6), as ADAMS keeps its orthonormalized Craig-Bampton set.
 VecX craigBamptonModes(const Grid& g, const SpMat& K, const SpMat& M,
-                       const std::vector<int>& bnodes, int count, MatX& X) {
-  const MatX T = craigBamptonBasis(K, M, bnodes, count);
+                       const std::vector<int>& interface, int count, MatX& X) {
+  const MatX T = craigBamptonBasis(K, M, interface, count);
   const MatX KT = K * T, MT = M * T;
   const MatX Kr = T.transpose() * KT, Mr = T.transpose() * MT;
   const int total = static_cast<int>(T.cols());
@@ -417,11 +429,13 @@ ModalBasis plateModes(const PlateModalInput& in) {
   const SpMat K = assemble(g, em.K), M = assemble(g, em.M);
   MatX X;
   if (in.mode_set == "craig-bampton" && !in.interface_uv.empty()) {
-    const std::vector<int> bnodes = interfaceNodes(in, g);
-    const VecX lambda = craigBamptonModes(g, K, M, bnodes, in.modes, X);
+    std::vector<char> rotations;
+    const std::vector<int> bnodes = interfaceNodes(in, g, rotations);
+    const std::vector<int> interface = interfaceDofs(bnodes, rotations, rigidModes(g));
+    const VecX lambda = craigBamptonModes(g, K, M, interface, in.modes, X);
     return makeBasis(g, em, std::move(X), lambda,
                      "Craig-Bampton modes (" + std::to_string(in.modes) + " fixed-interface + " +
-                         std::to_string(6 * bnodes.size()) + " constraint modes at " +
+                         std::to_string(interface.size()) + " constraint modes at " +
                          std::to_string(bnodes.size()) +
                          " interface nodes, orthonormalized, 6 rigid dropped) of " + meshText(g));
   }

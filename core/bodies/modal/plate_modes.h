@@ -45,6 +45,9 @@ struct PlateModalInput {
   // joints and forces attach; each is represented by the FE node nearest to it (within half an
   // element in u and in v; exact at corners, edges' ends and any (i/fe_nu, j/fe_nv)).
   std::vector<std::array<double, 2>> interface_uv;
+  // Per point: whether what attaches there uses the marker's orientation (the node's 3
+  // rotations are interface dofs too) or only its position (3 translations). Empty: all.
+  std::vector<bool> interface_rotations;
 };
 
 // Modes of the plate, mass-normalized (Kaa = diag(omega^2), frequencies_hz = omega / 2 pi),
@@ -52,15 +55,17 @@ struct PlateModalInput {
 //  "free": the `modes` lowest free-free elastic modes; the 6 rigid-body modes are dropped
 //    (throws std::runtime_error if the FE model does not have exactly 6 near-zero ones). The
 //    modes satisfy the mean-axis conditions sum m Phi = 0, sum (m u0 x Phi + J Psi) = 0.
-//  "craig-bampton": `modes` fixed-interface normal modes + static constraint modes of all 6
-//    dofs of each interface node, K and M projected on them and the reduced eigenproblem
+//  "craig-bampton": `modes` fixed-interface normal modes + static constraint modes of the
+//    interface dofs of each interface node (translations, and rotations where
+//    interface_rotations says so or the rigid motions need them: craig_bampton.h), K and M
+//    projected on them and the reduced eigenproblem
 //    solved (orthonormalized, as ADAMS does); the 6 rigid modes dropped, the `modes` lowest
 //    kept. Without interface points: the free set (said in `description`).
 // ModalBasis::nodes: one per FE node; at(u, v): the element's own shape functions, throws
 // std::invalid_argument outside [0, 1]^2 (1e-12 slack).
 // Throws std::invalid_argument on bad input (non-positive sizes or material, nu outside
 // (-1, 0.5), fewer than 1 element or mode, too many modes, unknown mode_set, interface points
-// outside [0, 1]^2).
+// outside [0, 1]^2, a rotation flag count that is neither 0 nor that of interface_uv).
 ModalBasis plateModes(const PlateModalInput& in);
 
 // The FE stiffness (N/m, N, N m per dof) and mass (kg, kg m, kg m^2) matrices over the 6 dofs

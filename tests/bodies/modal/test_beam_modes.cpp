@@ -348,6 +348,50 @@ TEST(BeamModes, CraigBamptonModesReproduceStaticDeflections) {
   EXPECT_LT(deflectionError("craig-bampton", {0.0, 1.0}, pins, mid), 1e-2);
 }
 
+TEST(BeamModes, TranslationOnlyInterfacePointsKeepThreeConstraintModesEach) {
+  // Reference: the FE static solution (Galerkin in span(rigid, modes), as above) and the
+  // free-free frequencies of the same mesh (Rayleigh-Ritz upper bounds). Pins at s = 0, 1
+  // and a load point at s = 0.5 whose orientation is not used: 3 translational constraint
+  // modes each, and one rotation (the spin about the axis through the 3 points, which
+  // translations cannot hold) so that the rigid modes can be dropped: 4 + 9 + 1 - 6 = 8.
+  BeamModalInput in = steelBar(2.0, 40, 4 + 6);
+  const ModalBasis free = beamModes(in);
+  in.modes = 4;
+  in.mode_set = "craig-bampton";
+  in.interface_s = {0.0, 0.5, 1.0};
+  in.interface_rotations = {false, false, false};
+  const ModalBasis cb = beamModes(in);
+  ASSERT_EQ(cb.modes(), 8);
+  EXPECT_NE(cb.description.find("4 fixed-interface + 10 constraint modes"), std::string::npos)
+      << cb.description;
+  double linear, angular;
+  meanAxisResiduals(cb, linear, angular);
+  EXPECT_LT(linear, 1e-10);
+  EXPECT_LT(angular, 1e-10);
+  EXPECT_LT((modalMass(cb) - MatrixXd::Identity(8, 8)).cwiseAbs().maxCoeff(), 1e-10);
+  for (int k = 0; k < cb.modes(); ++k)
+    EXPECT_GE(cb.frequencies_hz[k], free.frequencies_hz[k] * (1 - 1e-10)) << k;
+  // Forces at the interface points are held exactly (the load's static response).
+  const BeamFeModel fe = beamFeModel(in);
+  const int n = static_cast<int>(fe.K.rows()), mid = 6 * 20 + 2;
+  const std::vector<int> pins = {0, 1, 2, 3, 6 * 40 + 1, 6 * 40 + 2};
+  VectorXd f = VectorXd::Zero(n);
+  f[mid] = 1.0;
+  const double exact = staticDeflection(fe, MatrixXd(n, 0), pins, f, mid);
+  EXPECT_LT(relError(staticDeflection(fe, feShapes(cb), pins, f, mid), exact), 1e-8);
+  // A station that needs its rotations (or no flags at all) keeps 6: 4 + 3 + 3 + 6 - 6.
+  in.interface_rotations = {false, true, false};
+  EXPECT_EQ(beamModes(in).modes(), 10);
+  in.interface_rotations.clear();
+  EXPECT_EQ(beamModes(in).modes(), 16);
+  // Two stations at one node: the node needs rotations if either does.
+  in.interface_s = {0.0, 0.5, 0.5, 1.0};
+  in.interface_rotations = {false, false, true, false};
+  EXPECT_EQ(beamModes(in).modes(), 10);
+  in.interface_rotations = {false, true};
+  EXPECT_THROW(beamModes(in), std::invalid_argument);
+}
+
 TEST(BeamModes, CraigBamptonWithoutInterfaceIsTheFreeSet) {
   // Reference: the free set of the same input.
   BeamModalInput in = steelBar(2.0, 20, 4);

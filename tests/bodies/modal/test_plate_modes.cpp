@@ -335,5 +335,40 @@ TEST(PlateModes, CraigBamptonIsARitzBoundConvergingToFreeModes) {
   EXPECT_LT(err, 1e-3);
 }
 
+TEST(PlateModes, TranslationOnlyInterfacePointsKeepThreeConstraintModesEach) {
+  // Reference: the counts of the Craig-Bampton set (craig_bampton.h) and the Ritz bound on
+  // the FE free-free frequencies. Three corners whose orientation is not used hold every
+  // rigid motion with their translations: 4 + 9 - 6 modes. Two leave the turn about the
+  // diagonal through them free, which one rotation of the first corner holds: 4 + 6 + 1 - 6.
+  PlateModalInput in = rectangle();
+  in.modes = 4;
+  const ModalBasis free = plateModes(in);
+  in.mode_set = "craig-bampton";
+  in.interface_uv = {{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}};
+  in.interface_rotations = {false, false, false};
+  const ModalBasis three = plateModes(in);
+  ASSERT_EQ(three.modes(), 7);
+  EXPECT_NE(three.description.find("4 fixed-interface + 9 constraint modes"), std::string::npos)
+      << three.description;
+  in.interface_uv = {{0.0, 0.0}, {1.0, 1.0}};
+  in.interface_rotations = {false, false};
+  const ModalBasis two = plateModes(in);
+  ASSERT_EQ(two.modes(), 5);
+  for (const ModalBasis* cb : {&three, &two}) {
+    const MassSums sums = massSums(*cb);
+    const int kept = cb->modes();
+    EXPECT_LT((sums.modal_mass - MatX::Identity(kept, kept)).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LT(sums.lin.cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_LT(sums.ang.cwiseAbs().maxCoeff(), 1e-8);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_GE(cb->frequencies_hz(k), free.frequencies_hz(k) * (1 - 1e-10)) << k;
+  }
+  // One corner needing its rotations keeps all 6 of it: 4 + 6 + 3 - 6.
+  in.interface_rotations = {true, false};
+  EXPECT_EQ(plateModes(in).modes(), 7);
+  in.interface_rotations = {true};
+  EXPECT_THROW(plateModes(in), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace flexmbd
