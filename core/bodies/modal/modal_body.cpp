@@ -24,11 +24,13 @@ Mat34 JpT(const Vec4& p, const Vec3& y) {
   return m;
 }
 
-// A_dot = d A(p)/dt, column k = Jp(p, e_k) p_dot.
+// A_dot = d A(p)/dt of A(p) = (2 e0^2 - 1) 1 + 2 (e e^T + e0 skew(e)), for any p (Newton
+// iterates are not unit): column k is Jp(p, e_k) p_dot.
 Mat3 Adot(const Vec4& p, const Vec4& pd) {
-  Mat3 m;
-  for (int k = 0; k < 3; ++k) m.col(k) = euler::Jp(p, Vec3::Unit(k)) * pd;
-  return m;
+  const double e0 = p[0], d0 = pd[0];
+  const Vec3 e = p.tail<3>(), d = pd.tail<3>();
+  return 4 * e0 * d0 * Mat3::Identity() +
+         2 * (d * e.transpose() + e * d.transpose() + d0 * skew(e) + e0 * skew(d));
 }
 
 }  // namespace
@@ -139,13 +141,13 @@ void ModalBody::addKinematicsHessian(Quantity what, int marker, const CRefVec& q
   const Vec4 p = q.segment<4>(kP);
   Vec3 w = mk.w0[k];
   if (n_ > 0) w.noalias() += mk.W[k] * q.tail(n_);
-  // J^T f = [delta f; Jp(p, w)^T f; W^T A^T f].
+  // J^T f = [delta f; Jp(p, w)^T f; W^T A^T f]: the p-a blocks are d(W^T A^T f)/dp =
+  // W^T JpT(p, f) and its transpose (Jp(p, W_j)^T f, one column per mode).
   H.block<4, 4>(kP, kP) += euler::JpHessian(w, f);
-  for (int j = 0; j < n_; ++j) {
-    const Vec4 c = euler::Jp(p, mk.W[k].col(j)).transpose() * f;
-    H.block<4, 1>(kP, kA + j) += c;
-    H.block<1, 4>(kA + j, kP) += c.transpose();
-  }
+  if (n_ == 0) return;
+  const Mat34 Jf = JpT(p, f);
+  H.block(kA, kP, n_, 4) += mk.W[k].transpose().lazyProduct(Jf);
+  H.block(kP, kA, 4, n_) += Jf.transpose().lazyProduct(mk.W[k]);
 }
 
 void ModalBody::angularJacobian(int marker, const CRefVec& q, RefMat Jw) const {
@@ -169,7 +171,27 @@ bool ModalBody::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F
   return true;
 }
 
+const ModalFrame& ModalBody::frameAt(const CRefVec& q, const CRefVec* v,
+                                     ModalWorkspace& ws) const {
+  ModalFrame& f = ws.frame;
+  const Vec4 p = q.segment<4>(kP);
+  if (!f.valid || p != f.p) {
+    f.p = p;
+    f.A = euler::A(p);
+    f.G = euler::G(p);
+    f.valid = true;
+    f.rates = false;
+  }
+  if (v && (!f.rates || v->segment<4>(kP) != f.pd)) {
+    f.pd = v->segment<4>(kP);
+    f.w = 2 * f.G * f.pd;
+    f.rates = true;
+  }
+  return f;
+}
+
 void ModalBody::evaluateAt(const CRefVec& q, const CRefVec& v, ModalWorkspace& ws) const {
+  frameAt(q, &v, ws);
   ws.a = q.tail(n_);
   ws.ad = v.tail(n_);
   ws.s.positions(inv_, ws.a);
@@ -180,12 +202,10 @@ void ModalBody::evaluateAt(const CRefVec& q, const CRefVec& v, ModalWorkspace& w
   }
 }
 
-void ModalBody::residualAtRest(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec R,
-                               const ModalWorkspace& ws) const {
-  const Vec4 p = q.segment<4>(kP), pd = v.segment<4>(kP);
-  const Mat3 A = euler::A(p);
-  const Mat34 G = euler::G(p);
-  const Vec3 w = 2 * G * pd;
+void ModalBody::residualAtRest(const Vec3& g, RefVec R, const ModalWorkspace& ws) const {
+  const Mat3& A = ws.frame.A;
+  const Mat34& G = ws.frame.G;
+  const Vec3& w = ws.frame.w;
   const Vec3 b = -A.transpose() * g;
   const ModalState& s = ws.s;
   // Frame translation and rotation.
@@ -213,16 +233,16 @@ void ModalBody::addForces(const CRefVec& q, const CRefVec& v, const Vec3& g, Ref
   auto& ws = static_cast<ModalWorkspace&>(w);
   evaluateAt(q, v, ws);
   ws.R.setZero();
-  residualAtRest(q, v, g, ws.R, ws);
+  residualAtRest(g, ws.R, ws);
   Q -= ws.R;
 }
 
 void ModalBody::addMassTimes(const CRefVec& q, const CRefVec& acc, RefVec out,
                              Workspace& w) const {
   auto& ws = static_cast<ModalWorkspace&>(w);
-  const Vec4 p = q.segment<4>(kP);
-  const Mat3 A = euler::A(p);
-  const Mat34 G = euler::G(p);
+  const ModalFrame& f = frameAt(q, nullptr, ws);
+  const Mat3& A = f.A;
+  const Mat34& G = f.G;
   ws.a = q.tail(n_);
   ws.s.positions(inv_, ws.a);
   const ModalState& s = ws.s;
@@ -257,7 +277,7 @@ void ModalBody::addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRe
   evaluateAt(q, v, ws);
   ws.s.rates(inv_, ws.ad);
   if (n_ > 0) ws.add = acc.tail(n_);
-  const TangentTerms t = tangentTerms(q, v, acc, g, ws.s);
+  const TangentTerms t = tangentTerms(ws.frame, v, acc, g, ws.s);
   if (cM != 0.0) addMassMatrix(t, cM, out, ws.s);
   addTranslationRows(t, c, out, ws);
   addRotationRows(t, c, out, ws);
@@ -266,15 +286,15 @@ void ModalBody::addIterationMatrix(const CRefVec& q, const CRefVec& v, const CRe
   if (gs_) addGeometricStiffening(t.A, t.b, t.w, t.db_p, t.dw_p, t.dw_pd, cM, cK, cC, out, ws);
 }
 
-ModalBody::TangentTerms ModalBody::tangentTerms(const CRefVec& q, const CRefVec& v,
+ModalBody::TangentTerms ModalBody::tangentTerms(const ModalFrame& f, const CRefVec& v,
                                                 const CRefVec& acc, const Vec3& g,
                                                 const ModalState& s) const {
   TangentTerms t;
-  t.p = q.segment<4>(kP);
+  t.p = f.p;
   const Vec4 pd = v.segment<4>(kP), pdd = acc.segment<4>(kP);
-  t.A = euler::A(t.p);
-  t.G = euler::G(t.p);
-  t.w = 2 * t.G * pd;
+  t.A = f.A;
+  t.G = f.G;
+  t.w = f.w;
   t.al = 2 * t.G * pdd;
   const Vec3 y = acc.segment<3>(kR) - g;
   t.b = t.A.transpose() * y;

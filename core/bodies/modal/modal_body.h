@@ -39,9 +39,21 @@ struct ModalBodyData {
   Eigen::MatrixXd KG1, KG2;
 };
 
+// The body frame at one evaluation: Euler parameters p and their rate, A(p), G(p) and the
+// body-axes angular velocity omega = 2 G p_dot.
+struct ModalFrame {
+  euler::Vec4 p = euler::Vec4::Zero(), pd = euler::Vec4::Zero();
+  Mat3 A;
+  euler::Mat34 G;
+  Vec3 w;
+  bool valid = false;  // p (and pd when `rates`) hold the last evaluation's values
+  bool rates = false;  // pd and w are set
+};
+
 // A modal body's scratch for one Data (sized once; a step allocates nothing).
 struct ModalWorkspace final : Workspace {
   explicit ModalWorkspace(int n);
+  ModalFrame frame;                    // the frame at the last evaluation
   ModalState s;                        // invariants at the last evaluation
   VecX a, ad, add, tmp, R, trdP, trZ, trV;  // n (R: 7 + n)
   MatX dfr_a, dfp_a, dfp_ad, dRa_w, Kaa, Caa, dJw;
@@ -108,8 +120,11 @@ class ModalBody final : public Body {
     std::array<MatX, 4> W;
     MatX Psi;
   };
-  // Loads (a, a_dot) into ws and evaluates the invariants there.
+  // Loads (a, a_dot) into ws and evaluates the frame and the invariants there (each only if
+  // its coordinates changed since the last evaluation).
   void evaluateAt(const CRefVec& q, const CRefVec& v, ModalWorkspace& ws) const;
+  // The frame at q (and at v, unless null) in ws.frame, computed once per state.
+  const ModalFrame& frameAt(const CRefVec& q, const CRefVec* v, ModalWorkspace& ws) const;
   // The iteration matrix in stages (addIterationMatrix), sharing the frame's terms.
   struct Coefficients {
     double M, K, C;
@@ -120,7 +135,7 @@ class ModalBody final : public Body {
     euler::Mat34 G, dw_p, dal_p, dw_pd, db_p;  // d omega/dp, d alpha/dp, d omega/dp_dot, d b/dp
     Vec3 w, al, b;                              // omega, alpha (body axes), A^T (r_dd - g)
   };
-  TangentTerms tangentTerms(const CRefVec& q, const CRefVec& v, const CRefVec& acc,
+  TangentTerms tangentTerms(const ModalFrame& f, const CRefVec& v, const CRefVec& acc,
                             const Vec3& g, const ModalState& s) const;
   void addMassMatrix(const TangentTerms& t, double cM, MatX& out, const ModalState& s) const;
   void addTranslationRows(const TangentTerms& t, const Coefficients& c, MatX& out,
@@ -135,8 +150,7 @@ class ModalBody final : public Body {
                               const euler::Mat34& dw_pd, double cM, double cK, double cC,
                               MatX& out, const ModalWorkspace& ws) const;
   // Inertial, gravity, elastic and damping terms of R with q_dd = 0 (R0 = -Q).
-  void residualAtRest(const CRefVec& q, const CRefVec& v, const Vec3& g, RefVec R,
-                      const ModalWorkspace& ws) const;
+  void residualAtRest(const Vec3& g, RefVec R, const ModalWorkspace& ws) const;
 
   ModalBodyData data_;
   int n_;

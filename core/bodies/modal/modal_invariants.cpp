@@ -50,7 +50,7 @@ ModalInvariants::ModalInvariants(const ModalBasis& basis) : n(basis.modes()) {
 }
 
 ModalState::ModalState(int n)
-    : I(3, n), tmp(n), a_at(n), Ys(9 * n), Zs(9 * n), Xs(3 * n), Xa(3 * n) {
+    : I(3, n), tmp(n), a_at(n), Ys(9 * n), Zs(9 * n), Xs(3 * n), Xa(3 * n), ad_at(n) {
   for (auto* t : {&Y, &V, &dP, &Z})
     for (auto& row : *t)
       for (auto& v : row) v = Eigen::VectorXd::Zero(n);
@@ -62,6 +62,7 @@ void ModalState::positions(const ModalInvariants& inv, const Eigen::VectorXd& a)
   if (valid && a == a_at) return;
   a_at = a;
   valid = true;
+  velocities_valid = false;  // V changes with a
   S = inv.S0;
   if (n > 0) {
     S.noalias() += inv.S1 * a;
@@ -87,6 +88,9 @@ void ModalState::positions(const ModalInvariants& inv, const Eigen::VectorXd& a)
 
 void ModalState::velocities(const ModalInvariants& inv, const Eigen::VectorXd& ad) {
   const int n = inv.n;
+  if (velocities_valid && ad == ad_at) return;
+  ad_at = ad;
+  velocities_valid = true;
   S1ad.setZero();
   W.setZero();
   if (n == 0) return;

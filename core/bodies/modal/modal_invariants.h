@@ -40,7 +40,8 @@ struct ModalInvariants {
 
 // The invariants evaluated at (a, a_dot), with the derivative tensors the tangent needs.
 // Sized once; refilled without allocation. positions(a) fills S, J, I, Y, V at a_dot = 0
-// parts and dP (skipped when a is unchanged); velocities(a_dot) fills S1ad, W, Xad and V;
+// parts and dP (skipped when a is unchanged); velocities(a_dot) fills S1ad, W, Xad and V
+// (skipped when neither a nor a_dot changed);
 // rates(a_dot) fills Z (the tangent only).
 struct ModalState {
   explicit ModalState(int n);
@@ -60,7 +61,8 @@ struct ModalState {
   std::array<Eigen::VectorXd, 3> Xad;                // X[g] a_dot
   Eigen::VectorXd tmp;                               // scratch
   Eigen::VectorXd a_at, Ys, Zs, Xs, Xa;              // a of the last positions(); stacked products
-  bool valid = false;
+  Eigen::VectorXd ad_at;                             // a_dot of the last velocities()
+  bool valid = false, velocities_valid = false;
 };
 
 }  // namespace flexmbd

@@ -251,6 +251,65 @@ TEST(ModalBody, MarkerKinematicsMatchFiniteDifferences) {
   EXPECT_LT(relError(H, Hfd), 1e-7);
 }
 
+TEST(ModalBody, OneWorkspaceAcrossStatesGivesWhatAFreshOneGives) {
+  // Reference: the same evaluations with a new workspace each (nothing cached). The
+  // workspace keeps the frame and the invariants of the last state; changing only p, only
+  // p_dot, only the modal coordinates or their rates must each be seen.
+  const ModalBodyData d = synthetic(3);
+  ModalBody body("b", d);
+  VecX q, v, a;
+  randomState(3, q, v, a);
+  const Vec3 g(0.3, -1.0, -9.81);
+  const auto ws = body.makeWorkspace();
+  const auto evaluate = [&](Workspace& w, VecX& Q, MatX& K, VecX& Ma) {
+    Q = VecX::Zero(10), Ma = VecX::Zero(10);
+    std::vector<MatX> blocks{MatX::Zero(10, 10)};
+    body.addForces(q, v, g, Q, w);
+    body.addIterationMatrix(q, v, a, g, 1.0, 0.7, 0.3, blocks, w);
+    body.addMassTimes(q, a, Ma, w);
+    K = blocks[0];
+  };
+  for (int change = 0; change < 5; ++change) {
+    if (change == 1) q.segment<4>(3) = Vec4(0.7, 0.3, -0.1, 0.6).normalized();
+    if (change == 2) v.segment<4>(3) *= -0.5;
+    if (change == 3) q.tail(3) *= 1.7;
+    if (change == 4) v.tail(3) *= -2.0;
+    VecX Q1, Q2, M1, M2;
+    MatX K1, K2;
+    evaluate(*ws, Q1, K1, M1);
+    evaluate(*body.makeWorkspace(), Q2, K2, M2);
+    EXPECT_EQ(Q1, Q2) << change;
+    EXPECT_EQ(K1, K2) << change;
+    EXPECT_EQ(M1, M2) << change;
+  }
+}
+
+TEST(ModalBody, MarkerAccelerationTermHoldsOffTheUnitSphere) {
+  // Reference: finite differences of J(q) v. Newton iterates have |p| != 1, and Jv (the
+  // A_dot of A(p) as written) must stay its exact derivative there.
+  const ModalBodyData d = synthetic(3);
+  ModalBody body("b", d);
+  MarkerSpec ms;
+  ms.s = 0.7;
+  const int m = body.addMarker(ms);
+  VecX q, v, a;
+  randomState(3, q, v, a);
+  q.segment<4>(3) *= 1.05;
+  v.segment<4>(3) += 0.2 * q.segment<4>(3);  // p . p_dot != 0
+  for (Quantity what : {Quantity::Position, Quantity::AxisY}) {
+    const auto Jtimes = [&](const VecX& qq) {
+      Vec3 out;
+      MatX J(3, 10), Jv(3, 10);
+      body.kinematics(what, m, qq, v, out, J, Jv);
+      return (J * v).eval();
+    };
+    Vec3 x0;
+    MatX J(3, 10), Jv(3, 10);
+    body.kinematics(what, m, q, v, x0, J, Jv);
+    EXPECT_LT(relError(Jv, fdJacobian(Jtimes, q)), 1e-7);
+  }
+}
+
 // With no modes the modal body is the rigid body of the same mass points.
 TEST(ModalBody, WithoutModesItIsTheRigidBody) {
   ModalBodyData d = synthetic(0);
