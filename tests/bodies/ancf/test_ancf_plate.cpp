@@ -1,6 +1,7 @@
 // The 4-node ANCF plate against exact interpolation of rigid and quadratic fields, its own
-// energy (finite differences), and Kirchhoff plate theory for a simply supported square
-// plate (first natural frequency and centre deflection under its own weight).
+// energy (finite differences), the generic strain kernel written with the same strains, and
+// Kirchhoff plate theory for a simply supported square plate (first natural frequency and
+// centre deflection under its own weight).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 
 #include "bodies/ancf/adini.h"
 #include "bodies/ancf/plate_element.h"
+#include "bodies/ancf/strain_kernel.h"
+#include "math/gauss_legendre.h"
 #include "support/fixture.h"
 #include "support/frequencies.h"
 
@@ -78,6 +81,103 @@ TEST(AncfPlate, ElasticForceIsMinusTheEnergyGradientAndTheTangentItsHessian) {
   const test::ElementDerivatives d = test::elementDerivatives(el, e);
   EXPECT_LT(test::relError(-d.Q, d.grad), 1e-6);
   EXPECT_LT(test::relError(d.K, d.hess), 1e-6);
+}
+
+// The plate's strains as terms of the generic kernel (strain_kernel.h): 3 x 3 Gauss points
+// with (E_xx + E_yy), (E_xx - E_yy), 2 E_xy, (k_xx + k_yy), (k_xx - k_yy), k_xy, and at each
+// corner r_x.d, r_y.d and (d.d - 1) / 2, with the weights of plate_element.h.
+StrainKernel<16> genericPlate(double dx, double dy, double t, double E, double nu) {
+  using Term = StrainKernel<16>::Term;
+  StrainKernel<16> k;
+  const double a = dx / 2, b = dy / 2, G = E / (2 * (1 + nu));
+  const double C = E * t / (1 - nu * nu), D = E * t * t * t / (12 * (1 - nu * nu));
+  auto dot = [](const double* u, const double* v, double w, double s0) {
+    Term term;
+    for (int n = 0; n < 16; ++n) term.a[0][n] = u[n], term.b[0][n] = v[n];
+    term.weight = w, term.s0 = s0;
+    return term;
+  };
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double xi = gauss::kPoints[3][i], eta = gauss::kPoints[3][j];
+      adini::Derivs w[16];
+      adini::midSurface(xi, eta, a, b, w);
+      double x[16], y[16], hx[16], hy[16], pp[16], pm[16], xy[16], d[16] = {};
+      for (int n = 0; n < 16; ++n) {
+        x[n] = w[n].x, y[n] = w[n].y, hx[n] = 0.5 * w[n].x, hy[n] = 0.5 * w[n].y;
+        pp[n] = w[n].xx + w[n].yy, pm[n] = w[n].xx - w[n].yy, xy[n] = w[n].xy;
+      }
+      for (int c = 0; c < 4; ++c) d[4 * c + 3] = adini::bilinear(c, xi, eta);
+      const double dA = gauss::kWeights[3][i] * gauss::kWeights[3][j] * a * b;
+      // (r_x.r_x +- r_y.r_y) / 2 as two products each.
+      Term sum = dot(hx, x, dA * C * (1 + nu) / 2, -1.0), diff = dot(hx, x, dA * C * (1 - nu) / 2, 0.0);
+      sum.products = diff.products = 2;
+      for (int n = 0; n < 16; ++n) sum.a[1][n] = hy[n], diff.a[1][n] = -hy[n], sum.b[1][n] = diff.b[1][n] = y[n];
+      k.add(sum);
+      k.add(diff);
+      k.add(dot(x, y, dA * G * t, 0.0));
+      k.add(dot(pp, d, dA * D * (1 + nu) / 2, 0.0));
+      k.add(dot(pm, d, dA * D * (1 - nu) / 2, 0.0));
+      k.add(dot(xy, d, dA * 2 * (1 - nu) * D, 0.0));
+    }
+  for (int c = 0; c < 4; ++c) {
+    adini::Derivs w[16];
+    adini::midSurface(adini::cornerXi(c), adini::cornerEta(c), a, b, w);
+    double x[16], y[16], d[16] = {}, hd[16] = {};
+    for (int n = 0; n < 16; ++n) x[n] = w[n].x, y[n] = w[n].y;
+    d[4 * c + 3] = 1.0, hd[4 * c + 3] = 0.5;
+    k.add(dot(x, d, a * b * 5.0 / 6.0 * G * t, 0.0));
+    k.add(dot(y, d, a * b * 5.0 / 6.0 * G * t, 0.0));
+    k.add(dot(hd, d, a * b * E * t, -0.5));
+  }
+  return k;
+}
+
+// A strongly bent and twisted element: the flat element plus a quadratic bend and twist of
+// its nodal fields and a random perturbation of every coordinate.
+Vec48 bentElement(double a, double b, std::mt19937& rng, double amplitude) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vec48 e = nodal(
+      a, b, [](double x, double y) { return Vec3(x, y, 0.5 * x * x - 0.3 * x * y); },
+      [](double x, double y) { return Vec3(1, 0, x - 0.3 * y); },
+      [](double x, double) { return Vec3(0, 1, -0.3 * x); }, Vec3::UnitZ());
+  for (int i = 0; i < 48; ++i) e[i] += amplitude * u(rng);
+  return e;
+}
+
+TEST(AncfPlate, ForceAndTangentMatchTheGenericStrainKernelWithTheSameStrains) {
+  // Reference: the same strains through the generic kernel (strain_kernel.h), which builds
+  // the tangent term by term from ds/dn and s d2s/dn2 (the element's implementation before
+  // issue 18); agreement to round-off, with K added to and scaled by c.
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    const double dx = trial % 2 ? 0.075 : 0.2, dy = trial % 2 ? 0.05 : 0.3;
+    const double t = trial % 2 ? 0.001 : 0.01, E = trial % 2 ? 2e11 : 2e9, nu = trial % 2 ? 0.25 : 0.3;
+    const PlateElement el(dx, dy, t, E, nu);
+    const StrainKernel<16> ref = genericPlate(dx, dy, t, E, nu);
+    const Vec48 e = bentElement(dx / 2, dy / 2, rng, 0.02 * (trial + 1));
+    const Mat48 K0 = Mat48::Identity();
+    Vec48 Q = Vec48::Ones(), Qr = Vec48::Ones();
+    Mat48 K = K0, Kr = K0;
+    el.addForce(e, Q, &K, 0.7);
+    ref.addForce(e, Qr, &Kr, 0.7);
+    EXPECT_NEAR(el.energy(e) / ref.energy(e), 1.0, 1e-13);
+    EXPECT_LT(test::relError(Q - Vec48::Ones(), Qr - Vec48::Ones()), 1e-13);
+    EXPECT_LT(test::relError(K - K0, Kr - K0), 1e-13);
+    EXPECT_EQ((K - K.transpose()).norm(), 0.0);
+  }
+}
+
+TEST(AncfPlate, TangentIsTheForceDerivativeOnStronglyBentElements) {
+  // Reference: central differences of the element's own energy and force.
+  std::mt19937 rng(11);
+  const PlateElement el(0.075, 0.05, 0.001, 2e11, 0.25);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Vec48 e = bentElement(0.0375, 0.025, rng, 0.01 * (trial + 1));
+    const test::ElementDerivatives d = test::elementDerivatives(el, e);
+    EXPECT_LT(test::relError(-d.Q, d.grad), 1e-6);
+    EXPECT_LT(test::relError(d.K, d.hess), 1e-6);
+  }
 }
 
 // A 1 m steel square plate, 10 mm thick, n x n elements, pinned (spherical) at every
