@@ -25,10 +25,12 @@ function(flexmbd_test_executable name)
 endfunction()
 
 # Under ThreadSanitizer only the tests with threads: the server's (REST, streaming, runs,
-# jobs, load, trade-off, CLI) and two threads on one model.
+# jobs, load, trade-off, CLI), two threads on one model, and a run's thread pool with the
+# element loops on it.
 if(FLEXMBD_SANITIZE MATCHES "thread")
   set(SERVER_TEST_SOURCES ${TEST_SOURCES})
-  list(FILTER SERVER_TEST_SOURCES INCLUDE REGEX "/tests/(server/|model/test_model_data\\.cpp$)")
+  list(FILTER SERVER_TEST_SOURCES INCLUDE REGEX
+       "/tests/(server/|model/test_model_data\\.cpp$|util/test_thread_pool\\.cpp$|bodies/ancf/test_element_threads\\.cpp$)")
   flexmbd_test_executable(flexmbd_server_tests ${SERVER_TEST_SOURCES})
   return()
 endif()

@@ -297,7 +297,7 @@ TEST(ModelSchema, SolverKeysAreThoseTheParserAccepts) {
   EXPECT_EQ(keys, (std::vector<std::string>{"analysis", "t_end", "integrator", "step", "rtol",
                                             "atol", "output_step", "load_steps", "alpha",
                                             "rho_infinity", "max_iterations", "tolerance", "linear_solver",
-                                            "max_constraint_violation"}));
+                                            "max_constraint_violation", "threads"}));
 
   // A key the schema does not list is unknown to the parser.
   json extra = base;
