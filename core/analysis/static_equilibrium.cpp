@@ -95,7 +95,7 @@ StaticReport solveStatic(SystemDae& sys, State& s, const StaticOptions& o,
   const int n = sys.numCoordinates(), m = sys.numConstraints();
   StaticReport report;
   auto solver = makeKktSolver(o.linear_solver);
-  solver->analyze(sys.kkt());
+  solver->analyze(sys.kkt(), sys.heldKktRows());
   Newton newton{sys, s, o, *solver, report, VecX::Zero(n), VecX::Zero(n + m), VecX::Zero(n)};
   s.v.setZero();
   s.a.setZero();

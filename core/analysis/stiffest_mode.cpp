@@ -17,7 +17,7 @@ StiffestMode stiffestMode(Dae& dae, const State& s, const std::string& linear_so
   // The KKT matrix of Eq. (9), factored once: solves M y + Phi_q^T mu = K x, Phi_q y = 0.
   dae.assembleKkt(s.a, s.lambda, KktCoefficients{1.0, 0.0, 0.0, 1.0});
   std::unique_ptr<KktSolver> solver = makeKktSolver(linear_solver);
-  solver->analyze(dae.kkt());
+  solver->analyze(dae.kkt(), dae.heldKktRows());
   if (!solver->factorize(dae.kkt()))
     throw std::runtime_error("singular KKT matrix at t = 0 (redundant constraints?)");
   // Start: a deterministic vector with every coordinate present, scaled per coordinate.

@@ -10,6 +10,8 @@
 // the Data of one run; an evaluation changes only that Data.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Dense>
 
 #include "linalg/sparse_pattern.h"
@@ -45,6 +47,12 @@ class Dae {
   virtual void assembleKkt(const Eigen::VectorXd& a, const Eigen::VectorXd& lambda,
                            const KktCoefficients& c) = 0;
   virtual const SparseMatrix& kkt() const = 0;
+  // Rows (and columns) of kkt() whose unknown is held at zero (joint rows turned off): a
+  // solver may leave them out of the factorization (KktSolver::analyze).
+  virtual const std::vector<int>& heldKktRows() const {
+    static const std::vector<int> none;
+    return none;
+  }
 
   // Per-coordinate scale (m or 1) for error norms and convergence tests.
   virtual const Eigen::VectorXd& coordinateScale() const = 0;

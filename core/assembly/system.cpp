@@ -195,8 +195,10 @@ void deactivateRows(const Model& model, Data& data, const std::vector<int>& rows
       if (r < r0 || r >= r0 + nr) continue;
       data.inactive_rows.push_back(r);
       data.inactive_local[j].push_back(r - r0);
+      data.held_kkt.push_back(model.n + r);
     }
   }
+  std::sort(data.held_kkt.begin(), data.held_kkt.end());
 }
 
 void jointForce(const Model& model, const Data& data, size_t j, bool on_a, const VecX& lambda,

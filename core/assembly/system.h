@@ -32,6 +32,7 @@ class SystemDae final : public Dae {
   void constraintForces(const VecX& lambda, VecX& out) override;
   void assembleKkt(const VecX& a, const VecX& lambda, const KktCoefficients& c) override;
   const SparseMatrix& kkt() const override { return data_.kkt; }
+  const std::vector<int>& heldKktRows() const override { return data_.held_kkt; }
   const VecX& coordinateScale() const override { return model_.scale; }
 
  private:

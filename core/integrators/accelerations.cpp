@@ -11,7 +11,7 @@ namespace flexmbd {
 void AccelerationSolver::initialize(Dae& dae, const std::string& linear_solver) {
   const int n = dae.numCoordinates(), m = dae.numConstraints();
   solver_ = makeKktSolver(linear_solver);
-  solver_->analyze(dae.kkt());
+  solver_->analyze(dae.kkt(), dae.heldKktRows());
   rhs_ = Eigen::VectorXd::Zero(n + m);
   zero_n_ = Eigen::VectorXd::Zero(n);
   zero_m_ = Eigen::VectorXd::Zero(m);

@@ -34,6 +34,7 @@ constexpr double kStaleMarginFixed = 0.01;
 // accept one correction, for at most kRhoReuse steps before it is measured again.
 constexpr double kRhoSafety = 2.0;
 constexpr int kRhoReuse = 8;
+constexpr double kReuseCorrection = 10.0;
 
 // Two steps are the same (the same Newton matrix) to this relative tolerance.
 bool sameStep(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(a, b); }
@@ -65,7 +66,7 @@ void Hht::initialize(Dae& dae, const State& s) {
   x0_ = x1_ = xm_ = s.a;
   xc_ = Eigen::VectorXd::Zero(n);
   solver_ = makeKktSolver(options_.linear_solver);
-  solver_->analyze(dae.kkt());
+  solver_->analyze(dae.kkt(), dae.heldKktRows());
   Ma_ = CL_ = a_ = q_ = v_ = w_ = wv_ = da_ = e_ = q0_ = a_prev_ = a_start_ = Eigen::VectorXd::Zero(n);
   lambda_ = dl_ = lambda_prev_ = lambda_start_ = Eigen::VectorXd::Zero(m);
   rhs_ = Eigen::VectorXd::Zero(n + m);
@@ -210,9 +211,15 @@ bool Hht::attempt(Dae& dae, State& s, double h) {
       } else if (rho_ >= 0 && rho_age_ < kRhoReuse) {
         rho = kRhoSafety * rho_;
       }
-      if (converged)
-        converged = ev == 0.0 || (rho < 1 && std::max(ev, err) * rho / (1 - rho) <=
-                                                 (adaptive() ? kStaleMarginAdaptive : kStaleMarginFixed));
+      // With the rate known, the test is on the error this correction leaves, not on the
+      // correction: a nearly exact kept matrix (a modal body's linear elastic coordinates,
+      // rho ~ 1e-11) converges in one correction larger than the tolerance. A rate carried
+      // over from an earlier step is trusted only for a first correction within
+      // kReuseCorrection tolerances (the step stayed near its prediction).
+      const double margin = adaptive() ? kStaleMarginAdaptive : kStaleMarginFixed;
+      if (ev != 0.0)
+        converged = rho < 1 && std::max(ev, err) * rho / (1 - rho) <= margin &&
+                    (measured || err <= kReuseCorrection);
       if (converged && !measured) ++rho_age_;
       last_ev = ev;
     }

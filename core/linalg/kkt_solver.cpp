@@ -19,7 +19,7 @@ class KluSolver final : public KktSolver {
     if (symbolic_) klu_free_symbolic(&symbolic_, &common_);
   }
 
-  void analyze(const SparseMatrix& A) override {
+  void analyzeKept(const SparseMatrix& A) override {
     if (symbolic_) klu_free_symbolic(&symbolic_, &common_);
     if (numeric_) klu_free_numeric(&numeric_, &common_);
     empty_ = A.rows() == 0;  // a model without coordinates: nothing to factor
@@ -40,8 +40,7 @@ class KluSolver final : public KktSolver {
     if (!symbolic_) throw std::runtime_error("KLU: symbolic analysis failed");
   }
 
-  bool factorize(const SparseMatrix& A) override {
-    ++factorizations_;
+  bool factorizeKept(const SparseMatrix& A) override {
     if (empty_) return true;
     if (dense_) return factorizeDense(A);
     int* Ap = const_cast<int*>(A.outerIndexPtr());
@@ -63,7 +62,7 @@ class KluSolver final : public KktSolver {
     return true;
   }
 
-  void solve(Eigen::Ref<Eigen::VectorXd> b) override {
+  void solveKept(Eigen::Ref<Eigen::VectorXd> b) override {
     if (empty_) return;
     if (dense_) {
       // A = R^-1 S C^-1: x = C S^-1 R b.
@@ -125,17 +124,16 @@ class KluSolver final : public KktSolver {
 
 class UmfpackSolver final : public KktSolver {
  public:
-  void analyze(const SparseMatrix& A) override {
+  void analyzeKept(const SparseMatrix& A) override {
     empty_ = A.rows() == 0;
     if (!empty_) lu_.analyzePattern(A);
   }
-  bool factorize(const SparseMatrix& A) override {
-    ++factorizations_;
+  bool factorizeKept(const SparseMatrix& A) override {
     if (empty_) return true;
     lu_.factorize(A);
     return lu_.info() == Eigen::Success;
   }
-  void solve(Eigen::Ref<Eigen::VectorXd> b) override {
+  void solveKept(Eigen::Ref<Eigen::VectorXd> b) override {
     if (empty_) return;
     x_ = lu_.solve(b);
     b = x_;
@@ -148,6 +146,60 @@ class UmfpackSolver final : public KktSolver {
 };
 
 }  // namespace
+
+void KktSolver::analyze(const SparseMatrix& A, const std::vector<int>& held) {
+  held_ = held;
+  if (held_.empty()) return analyzeKept(A);
+  // The kept rows and columns, renumbered; the kept values, with where each is in A.
+  std::vector<int> index(A.rows(), -1);
+  kept_.clear();
+  for (int i = 0, h = 0; i < A.rows(); ++i) {
+    if (h < static_cast<int>(held_.size()) && held_[h] == i) {
+      ++h;
+      continue;
+    }
+    index[i] = static_cast<int>(kept_.size());
+    kept_.push_back(i);
+  }
+  const int nk = static_cast<int>(kept_.size());
+  source_.clear();
+  std::vector<std::vector<std::pair<int, int>>> columns(nk);  // (kept row, value of A)
+  for (int j = 0; j < A.outerSize(); ++j) {
+    if (index[j] < 0) continue;
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it)
+      if (index[it.row()] >= 0)
+        columns[index[j]].push_back({index[it.row()], static_cast<int>(&it.value() - A.valuePtr())});
+  }
+  kept_A_.resize(nk, nk);
+  std::vector<int> sizes(nk);
+  for (int j = 0; j < nk; ++j) sizes[j] = static_cast<int>(columns[j].size());
+  kept_A_.reserve(sizes);
+  for (int j = 0; j < nk; ++j)
+    for (const auto& [row, value] : columns[j]) kept_A_.insert(row, j) = 0.0;
+  kept_A_.makeCompressed();
+  // Column by column, the kept entries in A's order (rows ascending in both).
+  for (int j = 0; j < nk; ++j)
+    for (const auto& [row, value] : columns[j]) source_.push_back(value);
+  kept_b_ = Eigen::VectorXd::Zero(nk);
+  analyzeKept(kept_A_);
+}
+
+bool KktSolver::factorize(const SparseMatrix& A) {
+  ++factorizations_;
+  if (held_.empty()) return factorizeKept(A);
+  double* x = kept_A_.valuePtr();
+  const double* a = A.valuePtr();
+  for (size_t k = 0; k < source_.size(); ++k) x[k] = a[source_[k]];
+  return factorizeKept(kept_A_);
+}
+
+void KktSolver::solve(Eigen::Ref<Eigen::VectorXd> b) {
+  if (held_.empty()) return solveKept(b);
+  for (size_t i = 0; i < kept_.size(); ++i) kept_b_[i] = b[kept_[i]];
+  solveKept(kept_b_);
+  for (int h : held_) b[h] = 0.0;
+  for (size_t i = 0; i < kept_.size(); ++i) b[kept_[i]] = kept_b_[i];
+}
 
 std::unique_ptr<KktSolver> makeKktSolver(const std::string& name) {
   if (name == "klu") return std::make_unique<KluSolver>();

@@ -5,11 +5,13 @@
 // pivoting klu_factor when the reciprocal pivot growth degrades. Systems of at most 40
 // unknowns (rigid mechanisms, modal bodies) are factored by a dense LU with partial pivoting
 // instead, which is faster than the sparse bookkeeping at that size; it equilibrates rows and
-// columns first, so that its singularity test does not depend on their units.
+// columns first, so that its singularity test does not depend on their units. Rows held at
+// zero (joint rows turned off) are taken out of the matrix before it is factored.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "linalg/sparse_pattern.h"
 
@@ -18,17 +20,30 @@ namespace flexmbd {
 class KktSolver {
  public:
   virtual ~KktSolver() = default;
-  // Symbolic analysis of the pattern (once).
-  virtual void analyze(const SparseMatrix& A) = 0;
+  // Symbolic analysis of the pattern (once). The rows and columns `held` (ascending; their
+  // unknowns held at zero, as joint rows turned off are) are left out of the factorization:
+  // A's other rows and columns are factored, and x is 0 there.
+  void analyze(const SparseMatrix& A, const std::vector<int>& held = {});
   // Numeric factorization of A (same pattern). Returns false when A is singular.
-  virtual bool factorize(const SparseMatrix& A) = 0;
+  bool factorize(const SparseMatrix& A);
   // Solves A x = b in place (b becomes x).
-  virtual void solve(Eigen::Ref<Eigen::VectorXd> b) = 0;
+  void solve(Eigen::Ref<Eigen::VectorXd> b);
 
   long factorizations() const { return factorizations_; }
 
  protected:
+  virtual void analyzeKept(const SparseMatrix& A) = 0;
+  virtual bool factorizeKept(const SparseMatrix& A) = 0;
+  virtual void solveKept(Eigen::Ref<Eigen::VectorXd> b) = 0;
   long factorizations_ = 0;
+
+ private:
+  // The kept part of A when rows are held (empty held_: A itself).
+  std::vector<int> held_;
+  std::vector<int> kept_;    // kept row -> row of A
+  std::vector<int> source_;  // value of kept_A_ -> value of A
+  SparseMatrix kept_A_;
+  Eigen::VectorXd kept_b_;
 };
 
 // name: "klu" or "umfpack". Throws std::invalid_argument for another name.

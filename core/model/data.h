@@ -50,6 +50,7 @@ struct Data {
   double load_factor = 1.0;        // scales gravity and applied loads (static load stepping)
   std::vector<int> inactive_rows;  // joint rows turned off (found redundant at t = 0)
   std::vector<std::vector<int>> inactive_local;  // per joint: its inactive local rows
+  std::vector<int> held_kkt;  // their KKT rows (n + row), ascending
 };
 
 }  // namespace flexmbd

@@ -196,7 +196,8 @@ test('playback steps and scrubs through the frames, and a mode of a modal body a
   await page.dispatchEvent('#scale', 'change');
   // Modes: the list gives the kept frequencies; animating one moves the picture.
   const buttons = await page.$$eval('#modes button', (bs) => bs.map((b) => b.textContent));
-  assert.equal(buttons.length, 16, buttons.join('; '));
+  // The seed scene keeps 8 (4 fixed-interface + translational constraint modes, docs/model-format.md).
+  assert.equal(buttons.length, 8, buttons.join("; "));
   assert.match(buttons[0], /mode 1: [0-9.]+ Hz/);
   await page.click('#modes button');
   const a = await page.screenshot({ clip: { x: 200, y: 40, width: 840, height: 560 } });
