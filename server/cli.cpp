@@ -187,6 +187,7 @@ int run(const std::vector<std::string>& args) {
         ++rows;
       },
       progress);
+  csv.flush();  // the writer flushes rows in batches: all of them are in the file from here
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
   for (const auto& w : r.warnings)
     if (!quiet) std::cerr << "warning: " << w << "\n";

@@ -7,6 +7,38 @@ namespace flexmbd {
 
 namespace {
 int rowCount(RowKind k) { return k == RowKind::Point ? 3 : 1; }
+
+// x^T J (1 x pairSize) for a 3 x pairSize J, as a sum of J's rows: no product kernel for
+// these small sizes.
+auto rowTimes(const Vec3& x, const MatX& J) {
+  return x[0] * J.row(0) + x[1] * J.row(1) + x[2] * J.row(2);
+}
+
+// A marker quantity's rates xd = J v and xq = Jv v; J and Jv are zero outside its columns.
+void rates(ConstraintWorkspace::Kin& x, const VecX& v) {
+  x.xd.setZero();
+  x.xq.setZero();
+  for (int c = x.col; c < x.col + x.n; ++c) {
+    x.xd += x.J.block<3, 1>(0, c) * v[c];
+    x.xq += x.Jv.block<3, 1>(0, c) * v[c];
+  }
+}
+
+// H += l (X^T Y + Y^T X) for two 3 x pairSize Jacobians, X zero outside the columns
+// [xc, xc + xn) and Y outside [yc, yc + yn): only the blocks they couple are touched, and
+// each product x_i . y_j is formed once for both.
+void addCross(RefMat H, double l, const MatX& X, int xc, int xn, const MatX& Y, int yc, int yn) {
+  for (int j = yc; j < yc + yn; ++j)
+    for (int i = xc; i < xc + xn; ++i) {
+      const double h = l * X.block<3, 1>(0, i).dot(Y.block<3, 1>(0, j));
+      H(i, j) += h;
+      H(j, i) += h;
+    }
+}
+template <class U, class W>
+void addCross(RefMat H, double l, const U& u, const W& w) {
+  addCross(H, l, u.J, u.col, u.n, w.J, w.col, w.n);
+}
 }  // namespace
 
 Constraint::Constraint(std::string name, std::string type, Body* a, int marker_a, Body* b,
@@ -75,7 +107,8 @@ CRefVec Constraint::sideV(const PairState& s, int i) const {
 }
 
 // Values and Jacobians of every side's marker positions and axes, over the sides' columns.
-void Constraint::evalKinematics(const PairState& s, ConstraintWorkspace& ws) const {
+void Constraint::evalKinematics(const PairState& s, ConstraintWorkspace& ws,
+                                bool with_rates) const {
   for (int side = 0; side < sideCount(); ++side) {
     const Body& body = *sides_[side].body;
     const int col = side_col_[side], n = static_cast<int>(sideDeps(side).size());
@@ -86,21 +119,22 @@ void Constraint::evalKinematics(const PairState& s, ConstraintWorkspace& ws) con
       Kin& x = kin(ws, side, static_cast<Quantity>(k));
       body.kinematics(static_cast<Quantity>(k), sides_[side].marker, q, v, x.x,
                       x.J.middleCols(col, n), x.Jv.middleCols(col, n));
+      x.col = col, x.n = n;
+      if (with_rates) rates(x, ws.v_ab);
     }
   }
 }
 
 void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out,
                           ConstraintWorkspace& ws) const {
-  evalKinematics(s, ws);
-  const VecX& v = ws.v_ab;
+  evalKinematics(s, ws, true);
   const Kin& pa = kin(ws, true, Quantity::Position);
   const Kin& pb = kin(ws, false, Quantity::Position);
   const Vec3 d = pa.x - pb.x;
   ws.Jd = pa.J - pb.J;
   const MatX& Jd = ws.Jd;
-  const Vec3 dd = Jd * v;
-  const Vec3 ddq = pa.Jv * v - pb.Jv * v;  // d_ddot minus Jd a
+  const Vec3 dd = pa.xd - pb.xd;
+  const Vec3 ddq = pa.xq - pb.xq;  // d_ddot minus Jd a
   int i = 0;
   for (size_t ri = 0; ri < rows_.size(); ++ri) {
     const ConstraintRow& r = rows_[ri];
@@ -116,20 +150,18 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out,
         const Kin& u = kin(ws, true, r.axis_a);
         const Kin& w = kin(ws, false, r.axis_b);
         out.phi[i] = u.x.dot(w.x);
-        out.J.row(i).noalias() = w.x.transpose() * u.J;
-        out.J.row(i).noalias() += u.x.transpose() * w.J;
+        out.J.row(i) = rowTimes(w.x, u.J) + rowTimes(u.x, w.J);
         out.phi_t[i] = 0.0;
-        out.gamma[i] = -(w.x.dot(u.Jv * v) + u.x.dot(w.Jv * v) + 2 * (u.J * v).dot(w.J * v));
+        out.gamma[i] = -(w.x.dot(u.xq) + u.x.dot(w.xq) + 2 * u.xd.dot(w.xd));
         break;
       }
       case RowKind::Dot2: {
         const Kin& w = kin(ws, false, r.axis_b);
         const double st = drive ? (*drive)(t) : 0.0;
         out.phi[i] = w.x.dot(d) - r.offset - st;
-        out.J.row(i).noalias() = d.transpose() * w.J;
-        out.J.row(i).noalias() += w.x.transpose() * Jd;
+        out.J.row(i) = rowTimes(d, w.J) + rowTimes(w.x, Jd);
         out.phi_t[i] = drive ? -drive->dt(t) : 0.0;
-        out.gamma[i] = -(d.dot(w.Jv * v) + w.x.dot(ddq) + 2 * (w.J * v).dot(dd)) +
+        out.gamma[i] = -(d.dot(w.xq) + w.x.dot(ddq) + 2 * w.xd.dot(dd)) +
                        (drive ? drive->dt2(t) : 0.0);
         break;
       }
@@ -149,14 +181,13 @@ void Constraint::evaluate(double t, const PairState& s, ConstraintTerms& out,
         const MatX& Jw = ws.Jw;
         const Vec3 w_t = -(sn * yb.x + c * xb.x) * thd;
         const Vec3 w_tt = -(c * yb.x - sn * xb.x) * thd * thd - (sn * yb.x + c * xb.x) * thdd;
-        const Vec3 xad = xa.J * v;
+        const Vec3& xad = xa.xd;
         out.phi[i] = xa.x.dot(w);
-        out.J.row(i).noalias() = w.transpose() * xa.J;
-        out.J.row(i).noalias() += xa.x.transpose() * Jw;
+        out.J.row(i) = rowTimes(w, xa.J) + rowTimes(xa.x, Jw);
         out.phi_t[i] = xa.x.dot(w_t);
-        const Vec3 wqd = c * (yb.Jv * v) - sn * (xb.Jv * v);
-        const double quad = w.dot(xa.Jv * v) + xa.x.dot(wqd) + 2 * xad.dot(Jw * v);
-        const double mixed = w_t.dot(xad) - xa.x.dot(sn * (yb.J * v) + c * (xb.J * v)) * thd;
+        const Vec3 wqd = c * yb.xq - sn * xb.xq;
+        const double quad = w.dot(xa.xq) + xa.x.dot(wqd) + 2 * xad.dot(c * yb.xd - sn * xb.xd);
+        const double mixed = w_t.dot(xad) - xa.x.dot(sn * yb.xd + c * xb.xd) * thd;
         out.gamma[i] = -quad - 2 * mixed - xa.x.dot(w_tt);
         break;
       }
@@ -227,11 +258,16 @@ const ConstraintWorkspace::Op& Constraint::operand(const Operand& o, int slot,
     out.x = x.x;
     out.J = x.J;
     out.Jv = x.Jv;
+    out.xd = x.xd, out.xq = x.xq;
+    out.col = x.col, out.n = x.n;
   } else {
     const Kin& m = kin(ws, o.minus, Quantity::Position);
     out.x = x.x - m.x;
     out.J = x.J - m.J;
     out.Jv = x.Jv - m.Jv;
+    out.xd = x.xd - m.xd, out.xq = x.xq - m.xq;
+    out.col = std::min(x.col, m.col);
+    out.n = std::max(x.col + x.n, m.col + m.n) - out.col;
   }
   return out;
 }
@@ -244,10 +280,9 @@ void Constraint::evalScalars(size_t row, ConstraintWorkspace& ws) const {
     const ConstraintWorkspace::Op& u = operand(sc[k].u, 0, ws);
     const ConstraintWorkspace::Op& w = operand(sc[k].w, 1, ws);
     ws.sval[k] = u.x.dot(w.x);
-    ws.sJ.row(k).noalias() = w.x.transpose() * u.J;
-    ws.sJ.row(k).noalias() += u.x.transpose() * w.J;
+    ws.sJ.row(k) = rowTimes(w.x, u.J) + rowTimes(u.x, w.J);
     ws.srate[k] = ws.sJ.row(k).dot(v);
-    ws.squad[k] = w.x.dot(u.Jv * v) + u.x.dot(w.Jv * v) + 2 * (u.J * v).dot(w.J * v);
+    ws.squad[k] = w.x.dot(u.xq) + u.x.dot(w.xq) + 2 * u.xd.dot(w.xd);
   }
 }
 
@@ -354,8 +389,7 @@ void Constraint::addCompositeHessian(size_t row, const PairState& s, double lamb
     // d(J_sigma^T)/dq for sigma = u . w: J_u^T J_w + J_w^T J_u + the bodies' curvature.
     const ConstraintWorkspace::Op& u = operand(sc[a].u, 0, ws);
     const ConstraintWorkspace::Op& w = operand(sc[a].w, 1, ws);
-    H.noalias() += l * u.J.transpose() * w.J;
-    H.noalias() += l * w.J.transpose() * u.J;
+    addCross(H, l, u, w);
     sideHessian(sc[a].u, l * w.x);
     sideHessian(sc[a].w, l * u.x);
   }
@@ -363,7 +397,7 @@ void Constraint::addCompositeHessian(size_t row, const PairState& s, double lamb
 
 void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda, RefMat H,
                             ConstraintWorkspace& ws) const {
-  evalKinematics(s, ws);
+  evalKinematics(s, ws, false);
   const Kin& pa = kin(ws, true, Quantity::Position);
   const Kin& pb = kin(ws, false, Quantity::Position);
   const Vec3 d = pa.x - pb.x;
@@ -381,8 +415,7 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
         const double l = lambda[i];
         const Kin& u = kin(ws, true, r.axis_a);
         const Kin& w = kin(ws, false, r.axis_b);
-        H.noalias() += l * u.J.transpose() * w.J;
-        H.noalias() += l * w.J.transpose() * u.J;
+        addCross(H, l, u, w);
         addBodyHessian(true, r.axis_a, s, l * w.x, H);
         addBodyHessian(false, r.axis_b, s, l * u.x, H);
         break;
@@ -390,9 +423,9 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
       case RowKind::Dot2: {
         const double l = lambda[i];
         const Kin& w = kin(ws, false, r.axis_b);
-        ws.Jd = pa.J - pb.J;
-        H.noalias() += l * w.J.transpose() * ws.Jd;
-        H.noalias() += l * ws.Jd.transpose() * w.J;
+        // Jd = pa.J - pb.J, the two on their own sides' columns.
+        addCross(H, l, w, pa);
+        addCross(H, -l, w, pb);
         addBodyHessian(false, r.axis_b, s, l * d, H);
         addBodyHessian(true, Quantity::Position, s, l * w.x, H);
         addBodyHessian(false, Quantity::Position, s, -l * w.x, H);
@@ -409,8 +442,8 @@ void Constraint::addHessian(double t, const PairState& s, const CRefVec& lambda,
         const double c = std::cos(th), sn = std::sin(th);
         const Kin& xa = kin(ws, true, Quantity::AxisX);
         const Vec3 w = drivenAxis(c, sn, ws);
-        H.noalias() += l * xa.J.transpose() * ws.Jw;
-        H.noalias() += l * ws.Jw.transpose() * xa.J;
+        const Kin& xb = kin(ws, false, Quantity::AxisX);
+        addCross(H, l, xa.J, xa.col, xa.n, ws.Jw, xb.col, xb.n);
         addBodyHessian(true, Quantity::AxisX, s, l * w, H);
         addBodyHessian(false, Quantity::AxisY, s, l * c * xa.x, H);
         addBodyHessian(false, Quantity::AxisX, s, -l * sn * xa.x, H);

@@ -60,15 +60,20 @@ constexpr int kMaxScalars = 6;  // per composite row (a three-joint coupler of r
 struct ConstraintWorkspace {
   struct Kin {  // a marker quantity over the pair's coordinates
     Vec3 x;
-    MatX J, Jv;  // 3 x pairSize
+    MatX J, Jv;  // 3 x pairSize, zero outside columns [col, col + n) (its side's)
+    // J v and Jv v, the velocity and the acceleration's quadratic part (by evaluate)
+    Vec3 xd = Vec3::Zero(), xq = Vec3::Zero();
+    int col = 0, n = 0;
   };
   std::vector<Kin> kin;                     // side x Quantity (a, b, then further sides)
   VecX v_ab;                                // pairSize: the markers' velocities, a's first
   MatX Jd, Jw;                              // 3 x pairSize: d(p_a - p_b)/dq, d(w)/dq
   std::vector<std::optional<Expression>> drive;  // per row of the joint's list: its drive
-  struct Op {  // an operand's value and Jacobians (3 x pairSize)
+  struct Op {  // an operand's value and Jacobians (3 x pairSize), as a Kin
     Vec3 x;
     MatX J, Jv;
+    Vec3 xd = Vec3::Zero(), xq = Vec3::Zero();
+    int col = 0, n = 0;
   } op[2];
   MatX sJ;                       // kMaxScalars x pairSize: the composite row's scalars' J
   double sval[kMaxScalars] = {}, srate[kMaxScalars] = {}, squad[kMaxScalars] = {};
@@ -132,7 +137,8 @@ class Constraint final {
 
  private:
   using Kin = ConstraintWorkspace::Kin;
-  void evalKinematics(const PairState& s, ConstraintWorkspace& ws) const;
+  // with_rates: also each quantity's J v and Jv v (evaluate needs them, addHessian not).
+  void evalKinematics(const PairState& s, ConstraintWorkspace& ws, bool with_rates) const;
   static Kin& kin(ConstraintWorkspace& ws, bool on_a, Quantity q) {
     return ws.kin[(on_a ? 0 : 4) + static_cast<int>(q)];
   }

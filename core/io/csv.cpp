@@ -50,6 +50,8 @@ void appendField(std::string& out, const std::string& field) {
 
 CsvWriter::CsvWriter(std::ostream& out) : out_(out) {}
 
+CsvWriter::~CsvWriter() { out_.flush(); }
+
 void CsvWriter::header(const std::vector<std::string>& columns) {
   if (started_) throw std::logic_error("CsvWriter::header: output already started");
   line_ = "t";
@@ -59,7 +61,7 @@ void CsvWriter::header(const std::vector<std::string>& columns) {
   }
   has_header_ = true;
   columns_ = columns.size();
-  writeLine();
+  writeLine(true);
 }
 
 void CsvWriter::row(double t, const double* values, std::size_t n) {
@@ -73,16 +75,26 @@ void CsvWriter::row(double t, const double* values, std::size_t n) {
     line_ += ',';
     appendNumber(line_, values[i]);
   }
-  writeLine();
+  writeLine(rows_ == 0);
   ++rows_;
 }
 
-// Writes the current line and flushes it to the stream's destination.
-void CsvWriter::writeLine() {
+// Writes the current line; flushes when asked or when the last flush is kFlushInterval old.
+void CsvWriter::writeLine(bool flush_now) {
   started_ = true;
   line_ += '\n';
   out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
+  const auto now = std::chrono::steady_clock::now();
+  if (flush_now || now - last_flush_ >= kFlushInterval) {
+    out_.flush();
+    last_flush_ = now;
+  }
+  if (!out_) throw std::runtime_error("CSV output: write failed");
+}
+
+void CsvWriter::flush() {
   out_.flush();
+  last_flush_ = std::chrono::steady_clock::now();
   if (!out_) throw std::runtime_error("CSV output: write failed");
 }
 

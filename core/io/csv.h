@@ -2,6 +2,7 @@
 // row per sample, each number in its shortest exact decimal form.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <ostream>
 #include <string>
@@ -23,11 +24,18 @@ void appendNumber(std::string& out, double value);
 bool readCsv(const std::string& text, std::vector<std::string>& columns, std::vector<double>& t,
              std::vector<std::vector<double>>& rows, std::string& problem);
 
-// Writes CSV to a stream it does not own. Every line is flushed as soon as it is written so
-// that the rows computed before a crash or a failed step are kept.
+// Writes CSV to a stream it does not own. The header and the first row are flushed at once,
+// later rows at least every kFlushInterval of wall-clock time (a flush is a system call, as
+// costly as formatting the row), and everything by flush() and the destructor: a crash loses
+// at most the rows of the last interval, a failed step none.
 class CsvWriter {
  public:
+  static constexpr std::chrono::milliseconds kFlushInterval{100};
+
   explicit CsvWriter(std::ostream& out);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
 
   // Writes "t,<columns>". Column names holding ',', '"' or a line break are quoted (RFC 4180).
   // Throws std::logic_error when a header or a row was already written, std::runtime_error
@@ -42,8 +50,12 @@ class CsvWriter {
   // Rows written so far.
   std::size_t rows() const { return rows_; }
 
+  // Flushes the rows written so far to the stream's destination. Throws std::runtime_error
+  // when the stream fails.
+  void flush();
+
  private:
-  void writeLine();
+  void writeLine(bool flush_now);
 
   std::ostream& out_;
   std::string line_;  // reused between rows
@@ -51,6 +63,7 @@ class CsvWriter {
   bool has_header_ = false;
   std::size_t columns_ = 0;
   std::size_t rows_ = 0;
+  std::chrono::steady_clock::time_point last_flush_;
 };
 
 }  // namespace flexmbd::io

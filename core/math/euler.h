@@ -23,9 +23,20 @@ inline Mat3 skew(const Vec3& a) {
 }
 
 inline Mat3 A(const Vec4& p) {
+  const double e0 = p[0], e1 = p[1], e2 = p[2], e3 = p[3];
+  const double d = 2 * e0 * e0 - 1;
+  Mat3 m;
+  m << d + 2 * e1 * e1, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2),  //
+      2 * (e1 * e2 + e0 * e3), d + 2 * e2 * e2, 2 * (e2 * e3 - e0 * e1),   //
+      2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), d + 2 * e3 * e3;
+  return m;
+}
+
+// A(p) s without forming A: (2 e0^2 - 1) s + 2 e (e . s) + 2 e0 (e x s).
+inline Vec3 rotate(const Vec4& p, const Vec3& s) {
   const double e0 = p[0];
   const Vec3 e = p.tail<3>();
-  return (2 * e0 * e0 - 1) * Mat3::Identity() + 2 * (e * e.transpose() + e0 * skew(e));
+  return (2 * e0 * e0 - 1) * s + 2 * (e.dot(s) * e + e0 * e.cross(s));
 }
 
 inline Mat34 E(const Vec4& p) {
@@ -44,11 +55,17 @@ inline Mat34 G(const Vec4& p) {
 
 // Jp(p, s) = d(A(p) s)/dp, 3x4; linear in p, and Jp(p, s) x = Jp(x, s) p.
 inline Mat34 Jp(const Vec4& p, const Vec3& s) {
-  const double e0 = p[0];
-  const Vec3 e = p.tail<3>();
+  const double e0 = p[0], e1 = p[1], e2 = p[2], e3 = p[3];
+  const double s1 = s[0], s2 = s[1], s3 = s[2];
+  const double es = e1 * s1 + e2 * s2 + e3 * s3;
+  // Column 0: 2 (2 e0 s + e x s); columns 1..3: 2 ((e . s) I + e s^T - e0 skew(s)).
   Mat34 m;
-  m.col(0) = 2 * (2 * e0 * s + e.cross(s));
-  m.rightCols<3>() = 2 * (e.dot(s) * Mat3::Identity() + e * s.transpose() - e0 * skew(s));
+  m << 2 * (2 * e0 * s1 + (e2 * s3 - e3 * s2)), 2 * (es + e1 * s1), 2 * (e1 * s2 + e0 * s3),
+      2 * (e1 * s3 - e0 * s2),  //
+      2 * (2 * e0 * s2 + (e3 * s1 - e1 * s3)), 2 * (e2 * s1 - e0 * s3), 2 * (es + e2 * s2),
+      2 * (e2 * s3 + e0 * s1),  //
+      2 * (2 * e0 * s3 + (e1 * s2 - e2 * s1)), 2 * (e3 * s1 + e0 * s2), 2 * (e3 * s2 - e0 * s1),
+      2 * (es + e3 * s3);
   return m;
 }
 
@@ -72,10 +89,15 @@ inline Mat4 LE(const Vec3& y) {
   return m;
 }
 
-// d(Jp(p, s)^T f)/dp (4x4): constant in p since Jp is linear in p.
+// d(Jp(p, s)^T f)/dp (4x4): constant in p since Jp is linear in p, and symmetric:
+// [4 f.s, 2 (s x f)^T; 2 (s x f), 2 (f s^T + s f^T)].
 inline Mat4 JpHessian(const Vec3& s, const Vec3& f) {
+  const Vec3 c = 2 * s.cross(f);
   Mat4 h;
-  for (int k = 0; k < 4; ++k) h.col(k) = Jp(Vec4::Unit(k), s).transpose() * f;
+  h(0, 0) = 4 * f.dot(s);
+  h.block<1, 3>(0, 1) = c.transpose();
+  h.block<3, 1>(1, 0) = c;
+  h.block<3, 3>(1, 1) = 2 * (f * s.transpose() + s * f.transpose());
   return h;
 }
 

@@ -83,6 +83,7 @@ SensorSet::SensorSet(const spec::Model& model, const Model& compiled,
     }
     if (item.keep.empty())
       errors.push_back({sp.path + ".component", "unknown component '" + sp.component + "'"});
+    if (sp.type == T::Reaction || sp.type == T::ConstraintViolation) evaluate_ = true;
     items_.push_back(std::move(item));
   }
   cv_ = VecX::Zero(compiled.m);
@@ -148,7 +149,7 @@ void SensorSet::full(SystemDae& sys, const State& s, const Item& it, double* out
 }
 
 void SensorSet::sample(SystemDae& sys, const State& s, double* out) {
-  sys.evaluate(s.t, s.q, s.v);
+  if (evaluate_) sys.evaluate(s.t, s.q, s.v);
   for (const Item& it : items_) {
     full(sys, s, it, values_.data());
     for (int k : it.keep) *out++ = values_[k];

@@ -19,7 +19,8 @@ class SensorSet {
 
   // Column names without "t" ("mid.x", "e.total", ...).
   const std::vector<std::string>& columns() const { return columns_; }
-  // Values at s into out (columns().size()); evaluates the system at s.
+  // Values at s into out (columns().size()); evaluates the system at s when a sensor reads
+  // its results (reactions, constraint violation).
   void sample(SystemDae& system, const State& s, double* out);
 
  private:
@@ -33,6 +34,7 @@ class SensorSet {
   void full(SystemDae& system, const State& s, const Item& item, double* values);
 
   std::vector<Item> items_;
+  bool evaluate_ = false;  // a sensor reads the system's evaluation (Phi, Phi_q, lambda)
   std::vector<std::string> columns_;
   MatX J_, Jv_;
   VecX cv_, Qa_, vm_;

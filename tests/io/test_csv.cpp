@@ -125,17 +125,30 @@ TEST(Csv, FailedStreamThrows) {
   EXPECT_THROW(csv.header({"a"}), std::runtime_error);
 }
 
-TEST(Csv, EveryRowReachesTheFileAtOnce) {
+// The file's content as another reader sees it while the writer's stream is still open (as
+// after a crash, nothing is closed).
+std::string fileContent(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(Csv, TheFirstRowReachesTheFileAtOnceAndTheRestByFlushOrTheDestructor) {
+  // Reference: csv.h, the header and the first row are flushed at once, later rows at the
+  // latest by flush() or when the writer goes.
   const std::string path = ::testing::TempDir() + "flexmbd_csv_flush_test.csv";
   std::ofstream file(path);
-  CsvWriter csv(file);
-  csv.header({"x"});
-  const double x = 0.25;
-  csv.row(0.5, &x, 1);
-  // Read back while the writer's stream is still open (as after a crash, nothing is closed).
-  std::ifstream in(path);
-  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(content, "t,x\n0.5,0.25\n");
+  {
+    CsvWriter csv(file);
+    csv.header({"x"});
+    const double x = 0.25, y = 0.5, z = 0.75;
+    csv.row(0.5, &x, 1);
+    EXPECT_EQ(fileContent(path), "t,x\n0.5,0.25\n");
+    csv.row(1.0, &y, 1);
+    csv.flush();
+    EXPECT_EQ(fileContent(path), "t,x\n0.5,0.25\n1,0.5\n");
+    csv.row(1.5, &z, 1);
+  }
+  EXPECT_EQ(fileContent(path), "t,x\n0.5,0.25\n1,0.5\n1.5,0.75\n");
   std::remove(path.c_str());
 }
 

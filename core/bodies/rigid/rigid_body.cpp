@@ -21,32 +21,28 @@ void RigidBody::initialState(RefVec q, RefVec v) const {
 
 int RigidBody::addMarker(const MarkerSpec& m) {
   const Mat3 A0 = euler::A(data_.p0);
-  s_B_.push_back(A0.transpose() * (m.p_W - data_.r0));
-  R_B_.push_back(A0.transpose() * m.R_W);
-  return static_cast<int>(s_B_.size()) - 1;
-}
-
-Vec3 RigidBody::local(Quantity what, int marker) const {
-  if (what == Quantity::Position) return s_B_[marker];
-  return R_B_[marker].col(static_cast<int>(what) - 1);
+  const Mat3 R_B = A0.transpose() * m.R_W;
+  local_B_.push_back({A0.transpose() * (m.p_W - data_.r0), R_B.col(0), R_B.col(1), R_B.col(2)});
+  return static_cast<int>(local_B_.size()) - 1;
 }
 
 void RigidBody::kinematics(Quantity what, int marker, const CRefVec& q, const CRefVec& v,
                            Vec3& x, RefMat J, RefMat Jv) const {
   const Vec4 p = quat(q);
   const Vec4 pd = v.segment<4>(3);
-  const Vec3 s = local(what, marker);
-  const bool point = what == Quantity::Position;
+  const Vec3& s = local(what, marker);
   // x = r + A s (point) or A u (axis); A s is quadratic in p, so d(J v)/dp = Jp(p_dot, s).
-  x = euler::A(p) * s;
-  if (point) x += q.head<3>();
-  if (point)
-    J.leftCols<3>().setIdentity();
-  else
-    J.leftCols<3>().setZero();
-  J.rightCols<4>() = euler::Jp(p, s);
-  Jv.leftCols<3>().setZero();
-  Jv.rightCols<4>() = euler::Jp(pd, s);
+  // Fixed-size blocks of the 3 x 7 J and Jv: unrolled stores, no run-time sized copy.
+  x = euler::rotate(p, s);
+  if (what == Quantity::Position) {
+    x += q.head<3>();
+    J.block<3, 3>(0, 0).setIdentity();
+  } else {
+    J.block<3, 3>(0, 0).setZero();
+  }
+  J.block<3, 4>(0, 3) = euler::Jp(p, s);
+  Jv.block<3, 3>(0, 0).setZero();
+  Jv.block<3, 4>(0, 3) = euler::Jp(pd, s);
 }
 
 void RigidBody::addKinematicsHessian(Quantity what, int marker, const CRefVec&, const Vec3& f,
@@ -64,7 +60,7 @@ void RigidBody::addAngularHessian(int, const CRefVec&, const Vec3& T, RefMat H) 
 }
 
 bool RigidBody::wrenchAt(int marker, const CRefVec& q, const CRefVec& Q, Vec3& F, Vec3& T) const {
-  frame::wrench(quat(q), s_B_[marker], Q, F, T);
+  frame::wrench(quat(q), local(Quantity::Position, marker), Q, F, T);
   return true;
 }
 

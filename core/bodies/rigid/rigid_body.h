@@ -4,6 +4,7 @@
 // normalization constraint p^T p - 1 = 0 as an intrinsic constraint.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "bodies/formulation.h"
@@ -64,12 +65,15 @@ class RigidBody final : public Body {
 
  private:
   // Body-fixed vector of a quantity: the marker's point or one of its frame axes.
-  Vec3 local(Quantity what, int marker) const;
+  const Vec3& local(Quantity what, int marker) const {
+    return local_B_[marker][static_cast<int>(what)];
+  }
 
   RigidBodyData data_;
   std::string formulation_;
-  std::vector<Vec3> s_B_;  // marker points, body axes from the CM
-  std::vector<Mat3> R_B_;  // marker frames, body axes
+  // Per marker, indexed by Quantity: its point (body axes, from the CM), then its frame axes x,
+  // y, z (body axes).
+  std::vector<std::array<Vec3, 4>> local_B_;
   std::vector<int> all_ = allCoordinates(7);
 };
 
