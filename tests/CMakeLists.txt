@@ -54,14 +54,15 @@ if(NOT FLEXMBD_SANITIZE)
   gtest_discover_tests(flexmbd_slurm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slurm)
 endif()
 
-# The allocation test counts every malloc (-Wl,--wrap=malloc), so it has a binary of its own;
+# The allocation test counts every malloc, calloc and realloc (-Wl,--wrap) and every operator
+# new (replaced in the test), so it has a binary of its own;
 # a sanitizer's allocator replaces malloc, so sanitized builds have none.
 if(FLEXMBD_SANITIZE)
   return()
 endif()
 add_executable(flexmbd_alloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/alloc/test_no_allocation.cpp)
 target_link_libraries(flexmbd_alloc_tests PRIVATE flexmbd_core GTest::gtest GTest::gtest_main
-                      -Wl,--wrap=malloc)
+                      -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 target_include_directories(flexmbd_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(flexmbd_alloc_tests PRIVATE FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 gtest_discover_tests(flexmbd_alloc_tests DISCOVERY_TIMEOUT 60)

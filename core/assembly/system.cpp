@@ -104,7 +104,7 @@ void SystemDae::constraintJacobianTimes(const VecX& v, VecX& out) {
   for (size_t i = 0; i < model_.bodies.size(); ++i) {
     const Body& b = *model_.bodies[i];
     if (b.intrinsicRows() == 0) continue;
-    out.segment(model_.body_row[i], b.intrinsicRows()) =
+    out.segment(model_.body_row[i], b.intrinsicRows()).noalias() =
         data_.intr_J[i] * v.segment(model_.body_offset[i], b.size());
   }
 }
@@ -120,7 +120,7 @@ void SystemDae::constraintForces(const VecX& lambda, VecX& out) {
   for (size_t i = 0; i < model_.bodies.size(); ++i) {
     const Body& b = *model_.bodies[i];
     if (b.intrinsicRows() == 0) continue;
-    out.segment(model_.body_offset[i], b.size()) +=
+    out.segment(model_.body_offset[i], b.size()).noalias() +=
         data_.intr_J[i].transpose() * lambda.segment(model_.body_row[i], b.intrinsicRows());
   }
 }

@@ -85,7 +85,7 @@ class SpringDamper final : public ForceElement {
     const Vec3 d = pa - pb;
     ws.l = std::max(d.norm(), 1e-12);
     ws.n = d / ws.l;
-    ws.ddot = ws.Jd * ws.v;
+    ws.ddot.noalias() = ws.Jd * ws.v;
     ws.ldot = ws.n.dot(ws.ddot);
   }
 

@@ -1,6 +1,7 @@
 // House rule: no heap allocation inside a time step (sizes and patterns are fixed at compile
-// time). This binary is linked with -Wl,--wrap=malloc so that every malloc of the project's
-// code (Eigen included) is counted; the steps of a model with every joint and force type are
+// time). This binary is linked with -Wl,--wrap=malloc,calloc,realloc and replaces operator
+// new, so that every allocation of the project's code (Eigen and the standard library
+// included) is counted; the steps of a model with every joint and force type are
 // run after a warm-up and must allocate nothing; ANCF cable, beam and plate bodies and modal
 // beams (with geometric stiffening) and plates included, and the joint library (composite
 // rows, a gear and a coupler over several sides).
@@ -10,6 +11,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -22,10 +24,43 @@ std::atomic<long> g_mallocs{0};
 }
 
 extern "C" void* __real_malloc(std::size_t n);
+extern "C" void* __real_calloc(std::size_t n, std::size_t size);
+extern "C" void* __real_realloc(void* p, std::size_t n);
 extern "C" void* __wrap_malloc(std::size_t n) {
   g_mallocs.fetch_add(1, std::memory_order_relaxed);
   return __real_malloc(n);
 }
+extern "C" void* __wrap_calloc(std::size_t n, std::size_t size) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __real_calloc(n, size);
+}
+extern "C" void* __wrap_realloc(void* p, std::size_t n) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __real_realloc(p, n);
+}
+// operator new lives in libstdc++, whose own call of malloc --wrap does not reach: the
+// replaceable global forms count here (std::vector, std::string, std::function, new).
+void* operator new(std::size_t n) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = __real_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace flexmbd {
 namespace {
