@@ -240,7 +240,7 @@ def scale(NEW, prefix):
     after 100), for cable and plate meshes up to about 1e5 coordinates; CSV and SVG."""
     rows = []
     for kind, sizes, make in (("cable", (1000, 2000, 4000, 8000, 16000), lambda k: cable(k, 1e-3)),
-                              ("plate", (8, 16, 32, 64, 90), lambda k: plate(k))):
+                              ("plate", (8, 16, 24, 32), lambda k: plate(k))):
         for k in sizes:
             m = make(k)
             s0, _ = run(NEW, m, 0.001, "s0")   # the start-up alone (the soft-start step)
