@@ -40,56 +40,77 @@ double ThreadPool::workerCpuSeconds() {
   return s;
 }
 
+namespace {
+constexpr unsigned long long kIndexMask = 0xffffull;
+unsigned long long generationOf(unsigned long long s) { return s >> 32; }
+int chunksOf(unsigned long long s) { return static_cast<int>((s >> 16) & kIndexMask); }
+int nextOf(unsigned long long s) { return static_cast<int>(s & kIndexMask); }
+}  // namespace
+
 void ThreadPool::run(int chunks, void (*fn)(void*, int), void* ctx) {
-  if (workers_.empty()) {
+  if (workers_.empty() || chunks <= 1) {
     for (int c = 0; c < chunks; ++c) fn(ctx, c);
     return;
   }
+  const unsigned long long next_generation = generationOf(state_.load(std::memory_order_relaxed)) + 1;
+  const unsigned long long published =
+      (next_generation << 32) | (static_cast<unsigned long long>(chunks) << 16);
   {
-    // Every worker takes part in every loop (busy_ counts them out), so none is still inside
-    // the last loop when the next one is set up.
     std::lock_guard<std::mutex> lock(mutex_);
     fn_ = fn;
     ctx_ = ctx;
-    chunks_ = chunks;
-    next_.store(0, std::memory_order_relaxed);
-    busy_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
+    done_.store(0, std::memory_order_relaxed);
+    state_.store(published, std::memory_order_release);
   }
   wake_.notify_all();
-  drain();
-  for (int i = 0; i < kSpin && busy_.load(std::memory_order_acquire) != 0; ++i)
+  drain(published);
+  for (int i = 0; i < kSpin && done_.load(std::memory_order_acquire) != chunks; ++i)
     std::this_thread::yield();
-  if (busy_.load(std::memory_order_acquire) != 0) {
+  if (done_.load(std::memory_order_acquire) != chunks) {
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] { return busy_.load(std::memory_order_acquire) == 0; });
+    done_cv_.wait(lock, [&] { return done_.load(std::memory_order_acquire) == chunks; });
   }
 }
 
-void ThreadPool::drain() {
+void ThreadPool::drain(unsigned long long s) {
+  const int chunks = chunksOf(s);
   for (;;) {
-    const int c = next_.fetch_add(1, std::memory_order_relaxed);
-    if (c >= chunks_) return;
-    fn_(ctx_, c);
+    if (nextOf(s) >= chunks) return;
+    // Claim chunk nextOf(s) of this loop; fails (and reloads s) if another thread took it or
+    // the loop is over (a new generation).
+    const unsigned long long claimed = s;
+    if (!state_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel,
+                                      std::memory_order_acquire)) {
+      if (generationOf(s) != generationOf(claimed)) return;
+      continue;
+    }
+    fn_(ctx_, nextOf(claimed));
+    s = claimed + 1;
+    if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == chunks) {
+      { std::lock_guard<std::mutex> lock(mutex_); }
+      done_cv_.notify_one();
+    }
   }
 }
 
 void ThreadPool::work() {
-  long seen = 0;
+  unsigned long long seen = 0;
   for (;;) {
-    for (int i = 0; i < kSpin && generation_.load(std::memory_order_acquire) == seen; ++i)
+    unsigned long long s = state_.load(std::memory_order_acquire);
+    for (int i = 0; i < kSpin && generationOf(s) == seen; ++i) {
       std::this_thread::yield();
-    if (generation_.load(std::memory_order_acquire) == seen) {
+      s = state_.load(std::memory_order_acquire);
+    }
+    if (generationOf(s) == seen) {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || generation_.load(std::memory_order_acquire) != seen; });
+      wake_.wait(lock, [&] {
+        s = state_.load(std::memory_order_acquire);
+        return stop_ || generationOf(s) != seen;
+      });
       if (stop_) return;
     }
-    seen = generation_.load(std::memory_order_acquire);
-    drain();
-    if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      { std::lock_guard<std::mutex> lock(mutex_); }
-      done_.notify_one();
-    }
+    seen = generationOf(s);
+    drain(s);
   }
 }
 

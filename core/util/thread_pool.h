@@ -25,8 +25,9 @@ class ThreadPool {
 
   int size() const { return static_cast<int>(workers_.size()) + 1; }
 
-  // Runs fn(ctx, c) for every chunk c in [0, chunks) on the pool's threads and returns when all
-  // are done. Not reentrant: one loop at a time, from one thread.
+  // Runs fn(ctx, c) for every chunk c in [0, chunks) (chunks < 65536) on the pool's threads,
+  // the caller's included, and returns when all are done. Not reentrant: one loop at a time,
+  // from one thread.
   void run(int chunks, void (*fn)(void*, int), void* ctx);
 
   // CPU time of the workers so far (s; the caller's own is its thread's).
@@ -37,18 +38,21 @@ class ThreadPool {
 
  private:
   void work();
-  void drain();
+  // Takes and runs chunks of the loop published as `state` while any are left.
+  void drain(unsigned long long state);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  // The current loop.
+  std::condition_variable wake_, done_cv_;
+  // The current loop: its function and context (read only by a thread that has claimed one
+  // of its chunks), and its state: generation (bits 32-63), chunk count (16-31) and next
+  // chunk (0-15), one word, so that a chunk is claimed by one compare-exchange that fails for
+  // a loop already over. A late worker therefore never runs a chunk of a finished loop, and
+  // the caller, which takes chunks too, never waits for a worker that has not started.
   void (*fn_)(void*, int) = nullptr;
   void* ctx_ = nullptr;
-  int chunks_ = 0;
-  std::atomic<int> next_{0};  // the next chunk to take
-  std::atomic<int> busy_{0};  // workers not done with the current loop
-  std::atomic<long> generation_{0};
+  std::atomic<unsigned long long> state_{0};
+  std::atomic<int> done_{0};  // chunks of the current loop finished
   bool stop_ = false;
 };
 
@@ -61,7 +65,7 @@ void parallelFor(ThreadPool* pool, int n, int grain, F&& f) {
     return;
   }
   // A few pieces per thread, so that a thread slowed by the machine does not hold the others.
-  const int pieces = std::min(n / grain, 4 * pool->size());
+  const int pieces = std::min({n / grain, 4 * pool->size(), 60000});
   struct Loop {
     F* f;
     int n, pieces;

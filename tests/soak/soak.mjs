@@ -265,7 +265,10 @@ function rssMb(pid) {
 }
 
 async function main() {
-  const models = mkdtempSync(join(tmpdir(), 'flexmbd-soak-'));
+  // The models in a folder of their own, so that the server's default results folder (next
+  // to it) is the soak's too and goes with it (a shared /tmp/results grew to 80k files).
+  const base = mkdtempSync(join(tmpdir(), 'flexmbd-soak-'));
+  const models = join(base, 'models');
   cpSync(join(root, 'models'), models, { recursive: true });
   const started = Date.now();
   server = await startServer(models);
@@ -324,7 +327,7 @@ async function main() {
   await new Promise((res) => { server.child.on('exit', res); server.child.kill('SIGTERM'); });
   console.log(`soak: the server stopped ${((Date.now() - t0) / 1000).toFixed(2)} s after SIGTERM; ` +
     `${((Date.now() - started) / 1000).toFixed(0)} s in all`);
-  rmSync(models, { recursive: true, force: true });
+  rmSync(base, { recursive: true, force: true });
   const failed = checks.filter((c) => !c).length;
   console.log(`soak: ${checks.length - failed} passed, ${failed} failed`);
   process.exit(failed ? 1 : 0);
