@@ -235,6 +235,17 @@ def main():
         scale(NEW, scaling)
 
 
+def replot(prefix):
+    """The SVG again from a scaling CSV (targets.py --replot PREFIX)."""
+    rows = []
+    with open(prefix + ".csv") as f:
+        next(f)
+        for line in f:
+            k, size, coords, rest, steady, threads = line.strip().split(",")
+            rows.append((k, int(size), int(coords), float(rest), float(steady), int(threads)))
+    svg(rows, prefix + ".svg")
+
+
 def scale(NEW, prefix):
     """Time per step against coordinates, from rest (the first 50 steps) and settled (the 50
     after 100), for cable and plate meshes up to about 1e5 coordinates; CSV and SVG."""
@@ -280,8 +291,9 @@ def svg(rows, path):
     # A line of slope 1 (time proportional to coordinates) through the first settled cable point.
     c = [r for r in rows if r[0] == "cable"][0]
     k = c[4] / c[2]
+    xa, xb = max(10 ** x0, 10 ** y0 / k), min(10 ** x1, 10 ** y1 / k)
     out.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="#999" stroke-dasharray="4 4"/>' %
-               (X(10 ** x0), Y(max(k * 10 ** x0, 10 ** y0)), X(10 ** x1), Y(min(k * 10 ** x1, 10 ** y1))))
+               (X(xa), Y(k * xa), X(xb), Y(k * xb)))
     colors = {("cable", 3): "#c33", ("cable", 4): "#e99", ("plate", 3): "#33c", ("plate", 4): "#99e"}
     for kind in ("cable", "plate"):
         for col, label in ((3, "from rest"), (4, "settled")):
@@ -303,4 +315,7 @@ def svg(rows, path):
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--replot":
+        replot(sys.argv[2])
+    else:
+        main()
