@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "analysis/initial_conditions.h"
+#include "support/element_scene.h"
 #include "support/fixture.h"
 #include "support/names.h"
 
@@ -202,17 +203,7 @@ namespace {
 // The element loops on two threads (solver.threads = 2): a step on the pool allocates nothing
 // either (the loop state lives on the caller's stack, the slots in the body's workspace).
 TEST(NoAllocationThreaded, ElementLoopsOnThePoolDoNotAllocate) {
-  auto sim = test::build(R"({"bodies": [
-      {"name": "cable", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
-       "section": {"shape": "rectangle", "width": 0.01, "height": 0.01},
-       "material": {"density": 7800, "youngs_modulus": 2e11, "damping": {"stiffness_proportional": 1e-5}},
-       "formulation": {"type": "ancf-cable", "elements": 256}},
-      {"name": "sheet", "type": "plate", "origin": [0, 0, -1], "u": [0.3, 0, 0], "v": [0, 0.3, 0],
-       "thickness": 0.001, "material": {"density": 7800, "youngs_modulus": 2e11},
-       "formulation": {"type": "ancf-plate", "elements": [8, 8]}}],
-    "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "cable", "s": 0}, "b": {"body": "ground"}},
-               {"name": "pin", "type": "spherical", "a": {"body": "sheet", "uv": [0, 0]}, "b": {"body": "ground"}}],
-    "solver": {"integrator": "hht", "step": 1e-3, "threads": 2}})");
+  auto sim = test::build(test::cableAndPlate(256, 8, 2));
   ASSERT_NE(sim->data().pool, nullptr);
   for (const std::string name : {"hht", "generalized-alpha"}) {
     auto integrator = makeIntegrator(name, IntegratorOptions{});

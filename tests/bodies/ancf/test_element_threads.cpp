@@ -5,27 +5,14 @@
 
 #include <cstring>
 
+#include "support/element_scene.h"
 #include "support/fixture.h"
 
 namespace flexmbd {
 namespace {
 
 // A 200-element cable cantilever and a 10 x 10 plate hanging from a corner, 40 steps of hht.
-std::string scene(int threads) {
-  return R"({"bodies": [
-      {"name": "cable", "type": "beam", "from": [0, 0, 0], "to": [1, 0, 0], "up": [0, 0, 1],
-       "section": {"shape": "rectangle", "width": 0.01, "height": 0.01},
-       "material": {"density": 7800, "youngs_modulus": 2e11, "damping": {"stiffness_proportional": 1e-5}},
-       "formulation": {"type": "ancf-cable", "elements": 200}},
-      {"name": "sheet", "type": "plate", "origin": [0, 0, -1], "u": [0.3, 0, 0], "v": [0, 0.3, 0],
-       "thickness": 0.001, "material": {"density": 7800, "youngs_modulus": 2e11},
-       "formulation": {"type": "ancf-plate", "elements": [10, 10]}}],
-    "joints": [{"name": "clamp", "type": "fixed", "a": {"body": "cable", "s": 0}, "b": {"body": "ground"}},
-               {"name": "pin", "type": "spherical", "a": {"body": "sheet", "uv": [0, 0]}, "b": {"body": "ground"}}],
-    "sensors": [{"name": "tip", "type": "position", "at": {"body": "cable", "s": 1}}],
-    "solver": {"integrator": "hht", "step": 1e-3, "t_end": 0.04, "threads": )" +
-         std::to_string(threads) + "}}";
-}
+std::string scene(int threads) { return test::cableAndPlate(200, 10, threads, 0.04); }
 
 TEST(ElementThreads, BitIdenticalForAnyThreadCount) {
   auto one = test::build(scene(1));
@@ -53,10 +40,7 @@ TEST(ElementThreads, BitIdenticalForAnyThreadCount) {
 
 TEST(ElementThreads, SmallModelsStartNoThreads) {
   // A 20-element cable: fewer element blocks than Data::kParallelBlocks, no pool at any count.
-  std::string s = scene(4);
-  s.replace(s.find("\"elements\": 200"), 15, "\"elements\": 20");
-  s.replace(s.find("\"elements\": [10, 10]"), 20, "\"elements\": [2, 2]");
-  auto sim = test::build(s);
+  auto sim = test::build(test::cableAndPlate(20, 2, 4, 0.04));
   ASSERT_TRUE(sim);
   EXPECT_EQ(sim->data().pool, nullptr);
 }
