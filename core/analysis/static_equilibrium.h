@@ -20,7 +20,7 @@ struct StaticOptions {
   int load_steps = 10;
   int max_iterations = 12;  // per load step; the damped phase may use 10x as many
   double tolerance = 1e-8;  // |dq_i| <= tolerance (scale_i + |q_i|)
-  std::string linear_solver = "klu";
+  std::string linear_solver = "auto";
 };
 
 struct StaticReport {

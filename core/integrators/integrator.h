@@ -19,7 +19,7 @@ struct IntegratorOptions {
   double rho_infinity = -1.0;   // generalized-alpha's spectral radius at infinity; < 0: from alpha
   int max_iterations = 12;      // Newton iterations per step
   double tolerance = 1e-8;      // Newton: correction of q_i relative to (scale_i + |q_i|)
-  std::string linear_solver = "klu";
+  std::string linear_solver = "auto";
   int max_halvings = 6;         // step halvings before a step is declared failed
   double rtol = 0.0, atol = 0.0;  // adaptive: error tolerances (step_control.h); 0: fixed step
   double initial_step = 0.0;    // adaptive: the first sub-step (s)

@@ -46,7 +46,7 @@ const Table<spec::Solver>& solverTable() {
       number("rho_infinity", &Solver::rho_infinity, fraction()),
       integer("max_iterations", &Solver::max_iterations, atLeast(1)),
       number("tolerance", &Solver::tolerance, positive()),
-      choice("linear_solver", &Solver::linear_solver, {"klu", "umfpack"}),
+      choice("linear_solver", &Solver::linear_solver, {"auto", "klu", "umfpack"}),
       number("max_constraint_violation", &Solver::max_constraint_violation, positive()),
       integer("threads", &Solver::threads, atLeast(0)),
   };

@@ -1,11 +1,14 @@
 #include "linalg/kkt_solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include <klu.h>
+#include <umfpack.h>
+
+#include "linalg/suitesparse_memory.h"
 #include <Eigen/LU>
-#include <Eigen/UmfPackSupport>
 
 namespace flexmbd {
 
@@ -13,7 +16,9 @@ namespace {
 
 class KluSolver final : public KktSolver {
  public:
-  KluSolver() { klu_defaults(&common_); }
+  explicit KluSolver(int dense_limit = kDenseLimit) : dense_limit_(dense_limit) {
+    klu_defaults(&common_);
+  }
   ~KluSolver() override {
     if (numeric_) klu_free_numeric(&numeric_, &common_);
     if (symbolic_) klu_free_symbolic(&symbolic_, &common_);
@@ -26,7 +31,7 @@ class KluSolver final : public KktSolver {
     if (empty_) return;
     // Small systems (rigid mechanisms, modal bodies): a dense LU with partial pivoting is
     // faster than KLU's sparse bookkeeping at this size.
-    dense_ = A.rows() <= kDenseLimit;
+    dense_ = A.rows() <= dense_limit_;
     if (dense_) {
       D_ = Eigen::MatrixXd::Zero(A.rows(), A.cols());
       lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(A.rows());
@@ -60,6 +65,12 @@ class KluSolver final : public KktSolver {
     klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_);
     rgrowth_full_ = common_.rgrowth;
     return true;
+  }
+
+  // Floating-point operations of the factorization per unknown, as KLU's symbolic analysis
+  // estimates them (AMD's count); 0 on the dense path.
+  double flopsPerUnknown() const {
+    return symbolic_ ? symbolic_->est_flops / std::max(1, symbolic_->n) : 0.0;
   }
 
   void solveKept(Eigen::Ref<Eigen::VectorXd> b) override {
@@ -109,8 +120,8 @@ class KluSolver final : public KktSolver {
   double rgrowth_full_ = 1.0;
   long refactors_ = 0;
   bool empty_ = false;
-  // Dense path for systems up to kDenseLimit unknowns.
-  static constexpr int kDenseLimit = 40;
+  // Dense path for systems up to dense_limit_ unknowns.
+  int dense_limit_;
   // Smallest pivot of the equilibrated matrix that is not singular: above the round-off of
   // an exactly singular one (measured 4e-16 at most, tests/linalg/test_kkt_solver.cpp), far
   // below the pivots of well-posed ones (measured 1e-6 at least over the test suite: a chain
@@ -122,30 +133,92 @@ class KluSolver final : public KktSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
+// UMFPACK: a multifrontal LU whose frontal matrices are updated by BLAS (dense kernels, on
+// as many threads as the BLAS library runs). Its symbolic analysis is done once; every
+// factorization is numeric. Solves do no iterative refinement (the Newton iteration refines),
+// into workspace allocated at analysis.
 class UmfpackSolver final : public KktSolver {
  public:
+  explicit UmfpackSolver(int ordering) {
+    umfpack_di_defaults(control_);
+    control_[UMFPACK_IRSTEP] = 0;
+    control_[UMFPACK_ORDERING] = ordering;
+  }
+  ~UmfpackSolver() override { release(); }
+
   void analyzeKept(const SparseMatrix& A) override {
+    release();
     empty_ = A.rows() == 0;
-    if (!empty_) lu_.analyzePattern(A);
+    if (empty_) return;
+    const int n = static_cast<int>(A.rows());
+    const int status = umfpack_di_symbolic(n, n, A.outerIndexPtr(), A.innerIndexPtr(),
+                                           A.valuePtr(), &symbolic_, control_, info_);
+    if (status != UMFPACK_OK) throw std::runtime_error("UMFPACK: symbolic analysis failed");
+    x_ = Eigen::VectorXd::Zero(n);
+    wi_.assign(n, 0);
+    w_ = Eigen::VectorXd::Zero(n);
   }
   bool factorizeKept(const SparseMatrix& A) override {
     if (empty_) return true;
-    lu_.factorize(A);
-    return lu_.info() == Eigen::Success;
+    if (numeric_) umfpack_di_free_numeric(&numeric_);
+    const int status = umfpack_di_numeric(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(),
+                                          symbolic_, &numeric_, control_, info_);
+    A_ = &A;
+    return status == UMFPACK_OK;  // UMFPACK_WARNING_singular_matrix is not OK
   }
   void solveKept(Eigen::Ref<Eigen::VectorXd> b) override {
     if (empty_) return;
-    x_ = lu_.solve(b);
+    umfpack_di_wsolve(UMFPACK_A, A_->outerIndexPtr(), A_->innerIndexPtr(), A_->valuePtr(),
+                      x_.data(), b.data(), numeric_, control_, info_, wi_.data(), w_.data());
     b = x_;
   }
 
  private:
-  Eigen::UmfPackLU<SparseMatrix> lu_;
-  Eigen::VectorXd x_;
+  void release() {
+    if (numeric_) umfpack_di_free_numeric(&numeric_);
+    if (symbolic_) umfpack_di_free_symbolic(&symbolic_);
+  }
+  double control_[UMFPACK_CONTROL];
+  double info_[UMFPACK_INFO];
+  void* symbolic_ = nullptr;
+  void* numeric_ = nullptr;
+  const SparseMatrix* A_ = nullptr;
+  Eigen::VectorXd x_, w_;
+  std::vector<int> wi_;
   bool empty_ = false;
 };
 
+// The default: KLU (dense up to kDenseLimit unknowns), or UMFPACK with a nested-dissection
+// ordering (METIS) when KLU's symbolic analysis foresees at least kMultifrontalFlops
+// operations per unknown. Meshes of plates and solids fill in far more than chains of bodies
+// and beams do; there a multifrontal LU, whose dense fronts run in BLAS, factors several
+// times faster than KLU's left-looking kernel (docs/benchmarks.md, "Linear solver").
+class AutoSolver final : public KktSolver {
+ public:
+  void analyzeKept(const SparseMatrix& A) override {
+    umfpack_.reset();
+    klu_.analyzeKept(A);
+    if (klu_.flopsPerUnknown() >= kMultifrontalFlops) {
+      umfpack_ = std::make_unique<UmfpackSolver>(UMFPACK_ORDERING_METIS);
+      umfpack_->analyzeKept(A);
+    }
+  }
+  bool factorizeKept(const SparseMatrix& A) override {
+    return umfpack_ ? umfpack_->factorizeKept(A) : klu_.factorizeKept(A);
+  }
+  void solveKept(Eigen::Ref<Eigen::VectorXd> b) override {
+    umfpack_ ? umfpack_->solveKept(b) : klu_.solveKept(b);
+  }
+
+ private:
+  KluSolver klu_;
+  std::unique_ptr<UmfpackSolver> umfpack_;
+};
+
 }  // namespace
+
+// SuiteSparse's cached blocks go back to the system with the solver that used them.
+KktSolver::~KktSolver() { suitesparse_memory::trim(); }
 
 void KktSolver::analyze(const SparseMatrix& A, const std::vector<int>& held) {
   held_ = held;
@@ -201,10 +274,12 @@ void KktSolver::solve(Eigen::Ref<Eigen::VectorXd> b) {
   for (size_t i = 0; i < kept_.size(); ++i) b[kept_[i]] = kept_b_[i];
 }
 
-std::unique_ptr<KktSolver> makeKktSolver(const std::string& name) {
-  if (name == "klu") return std::make_unique<KluSolver>();
-  if (name == "umfpack") return std::make_unique<UmfpackSolver>();
-  throw std::invalid_argument("unknown linear solver '" + name + "' (klu, umfpack)");
+std::unique_ptr<KktSolver> makeKktSolver(const std::string& name, int dense_limit) {
+  suitesparse_memory::install();
+  if (name == "auto") return std::make_unique<AutoSolver>();
+  if (name == "klu") return std::make_unique<KluSolver>(dense_limit);
+  if (name == "umfpack") return std::make_unique<UmfpackSolver>(UMFPACK_ORDERING_AMD);
+  throw std::invalid_argument("unknown linear solver '" + name + "' (auto, klu, umfpack)");
 }
 
 }  // namespace flexmbd

@@ -1,6 +1,6 @@
 // Sparse LU of the saddle-point (KKT) matrix of Eq. (9) and of the implicit integrators'
 // Newton matrix, over SuiteSparse. The pattern is analysed once (ordering: KLU's
-// BTF + AMD, or UMFPACK's symbolic step); each call factors numerically. With KLU, later
+// BTF + AMD, or UMFPACK's symbolic step with AMD or METIS); each call factors numerically. With KLU, later
 // factorizations reuse the pivot sequence (klu_refactor, no allocation) and fall back to a
 // pivoting klu_factor when the reciprocal pivot growth degrades. Systems of at most 40
 // unknowns (rigid mechanisms, modal bodies) are factored by a dense LU with partial pivoting
@@ -19,7 +19,7 @@ namespace flexmbd {
 
 class KktSolver {
  public:
-  virtual ~KktSolver() = default;
+  virtual ~KktSolver();
   // Symbolic analysis of the pattern (once). The rows and columns `held` (ascending; their
   // unknowns held at zero, as joint rows turned off are) are left out of the factorization:
   // A's other rows and columns are factored, and x is 0 there.
@@ -46,7 +46,19 @@ class KktSolver {
   Eigen::VectorXd kept_b_;
 };
 
-// name: "klu" or "umfpack". Throws std::invalid_argument for another name.
-std::unique_ptr<KktSolver> makeKktSolver(const std::string& name);
+// Systems of at most this many unknowns are factored by the dense LU (measured crossover
+// with KLU: docs/benchmarks.md, "Linear solver").
+constexpr int kDenseLimit = 40;
+
+// Above this many floating-point operations per unknown in KLU's estimate of its
+// factorization, "auto" factors with UMFPACK and a METIS ordering instead of KLU (measured:
+// a 1D chain of bodies or beam elements needs 150 to 450 and is faster with KLU; an 8 x 8
+// ANCF plate needs 2e4 and is 25 % faster with UMFPACK, a 32 x 32 plate 3.5x).
+constexpr double kMultifrontalFlops = 5000;
+
+// name: "auto" (the default: KLU or UMFPACK by the fill, see kMultifrontalFlops), "klu"
+// (KLU, and the dense LU up to dense_limit unknowns) or "umfpack" (UMFPACK, AMD ordering).
+// Throws std::invalid_argument for another name.
+std::unique_ptr<KktSolver> makeKktSolver(const std::string& name, int dense_limit = kDenseLimit);
 
 }  // namespace flexmbd

@@ -203,7 +203,7 @@ struct Solver {
   std::optional<double> rho_infinity;  // generalized-alpha: spectral radius at infinity, [0, 1]
   int max_iterations = 12;       // Newton iterations per step (hht) / per load step (static)
   double tolerance = 1e-8;       // Newton: scaled correction norm
-  std::string linear_solver = "klu";  // "klu", "umfpack"
+  std::string linear_solver = "auto";  // "auto", "klu", "umfpack"
   double max_constraint_violation = 1e-2;  // divergence bound on |Phi| (m or rad)
   int threads = 0;  // threads of a run's element loops (0: the machine's hardware threads)
 };

@@ -440,7 +440,7 @@ TEST(ModelIo, SolverRules) {
   EXPECT_TRUE(onlyIssue(solver(R"("max_iterations": 0)"), "solver.max_iterations", "must be >= 1"));
   EXPECT_TRUE(onlyIssue(solver(R"("tolerance": 0)"), "solver.tolerance", "must be > 0"));
   EXPECT_TRUE(
-      onlyIssue(solver(R"("linear_solver": "lu")"), "solver.linear_solver", "one of klu, umfpack"));
+      onlyIssue(solver(R"("linear_solver": "lu")"), "solver.linear_solver", "one of auto, klu, umfpack"));
   EXPECT_TRUE(onlyIssue(solver(R"("max_constraint_violation": 0)"),
                         "solver.max_constraint_violation", "must be > 0"));
   EXPECT_TRUE(onlyIssue(solver(R"("colour": 0)"), "solver.colour", "unknown key"));
