@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
+#include <dlfcn.h>
 #include <klu.h>
 #include <umfpack.h>
 
@@ -66,6 +68,8 @@ class KluSolver final : public KktSolver {
     rgrowth_full_ = common_.rgrowth;
     return true;
   }
+
+  const char* method() const override { return dense_ ? "dense" : "klu"; }
 
   // Floating-point operations of the factorization per unknown, as KLU's symbolic analysis
   // estimates them (AMD's count); 0 on the dense path.
@@ -145,6 +149,7 @@ class UmfpackSolver final : public KktSolver {
     control_[UMFPACK_ORDERING] = ordering;
   }
   ~UmfpackSolver() override { release(); }
+  const char* method() const override { return "umfpack"; }
 
   void analyzeKept(const SparseMatrix& A) override {
     release();
@@ -195,6 +200,7 @@ class UmfpackSolver final : public KktSolver {
 // times faster than KLU's left-looking kernel (docs/benchmarks.md, "Linear solver").
 class AutoSolver final : public KktSolver {
  public:
+  const char* method() const override { return umfpack_ ? umfpack_->method() : klu_.method(); }
   void analyzeKept(const SparseMatrix& A) override {
     umfpack_.reset();
     klu_.analyzeKept(A);
@@ -274,8 +280,26 @@ void KktSolver::solve(Eigen::Ref<Eigen::VectorXd> b) {
   for (size_t i = 0; i < kept_.size(); ++i) b[kept_[i]] = kept_b_[i];
 }
 
+namespace {
+
+// OpenBLAS (Debian's libopenblas0-pthread, when it provides libblas.so.3) runs on one thread:
+// the cores belong to the thread pool (solver.threads), BLAS threads spinning beside its
+// workers slowed a 2-thread 32 x 32 plate down by 10 %, and one thread keeps the factors
+// independent of the machine's core count. With the reference BLAS there is nothing to set.
+void singleThreadedBlas() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetThreads = void (*)(int);
+    if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+      set(1);
+  });
+}
+
+}  // namespace
+
 std::unique_ptr<KktSolver> makeKktSolver(const std::string& name, int dense_limit) {
   suitesparse_memory::install();
+  singleThreadedBlas();
   if (name == "auto") return std::make_unique<AutoSolver>();
   if (name == "klu") return std::make_unique<KluSolver>(dense_limit);
   if (name == "umfpack") return std::make_unique<UmfpackSolver>(UMFPACK_ORDERING_AMD);

@@ -30,6 +30,8 @@ class KktSolver {
   void solve(Eigen::Ref<Eigen::VectorXd> b);
 
   long factorizations() const { return factorizations_; }
+  // The method in use after analyze: "dense", "klu" or "umfpack".
+  virtual const char* method() const = 0;
 
  protected:
   virtual void analyzeKept(const SparseMatrix& A) = 0;

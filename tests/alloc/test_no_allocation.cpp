@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "analysis/initial_conditions.h"
+#include "linalg/kkt_solver.h"
 #include "support/element_scene.h"
+#include "support/grid_kkt.h"
 #include "support/fixture.h"
 #include "support/names.h"
 
@@ -214,6 +216,32 @@ TEST(NoAllocationThreaded, ElementLoopsOnThePoolDoNotAllocate) {
     const long before = g_mallocs.load();
     for (int i = 0; i < 30; ++i) integrator->step(sim->system(), s, 1e-3);
     EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 30 threaded steps of " << name;
+  }
+}
+
+}  // namespace
+}  // namespace flexmbd
+
+namespace flexmbd {
+namespace {
+
+// UMFPACK (the "auto" solver's choice for plate meshes) allocates its factors anew on every
+// numeric factorization; through SuiteSparse's memory cache (linalg/suitesparse_memory.h)
+// the blocks of the previous one serve, and a warm factorization and solve allocate nothing.
+TEST(NoAllocationUmfpack, WarmFactorizationsTakeTheirBlocksFromTheCache) {
+  const SparseMatrix A = test::gridKkt(12);
+  for (const char* name : {"auto", "umfpack"}) {
+    auto solver = makeKktSolver(name);
+    solver->analyze(A);
+    ASSERT_STREQ(solver->method(), "umfpack") << name;
+    Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+    for (int i = 0; i < 2; ++i) ASSERT_TRUE(solver->factorize(A));
+    const long before = g_mallocs.load();
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(solver->factorize(A));
+      solver->solve(b);
+    }
+    EXPECT_EQ(g_mallocs.load() - before, 0) << "mallocs in 3 warm factorizations by " << name;
   }
 }
 
