@@ -9,6 +9,7 @@
 #include "bodies/ancf/cable_element.h"
 #include "bodies/ancf/plate_element.h"
 #include "io/model_io.h"
+#include "linalg/kkt_solver.h"
 #include "model_loader.h"
 #include "simulation.h"
 
@@ -127,6 +128,53 @@ void plateElementForce(benchmark::State& st) {
   elementKernel(st, PlateElement(0.075, 0.075, 0.001, 2e11, 0.3), e);
 }
 
+// N rigid links (0.1 m, 0.5 kg) joined by revolutes about y, the first to the ground: the
+// chain of bench/targets.py.
+std::string revoluteChain(int n) {
+  std::string bodies, joints;
+  for (int i = 0; i < n; ++i) {
+    const std::string li = "l" + std::to_string(i);
+    bodies += std::string(i ? "," : "") + R"({"name": ")" + li +
+              R"(", "type": "rigid", "mass": 0.5, "inertia": [1e-4, 4e-4, 4e-4], "position": [)" +
+              std::to_string((i + 0.5) * 0.1) + ", 0, 0]}";
+    joints += std::string(i ? "," : "") + R"({"name": "j)" + std::to_string(i) +
+              R"(", "type": "revolute", "axis": [0, 1, 0], "a": {"body": ")" + li +
+              R"(", "point": [-0.05, 0, 0]}, "b": {"body": ")" +
+              (i ? "l" + std::to_string(i - 1) + R"(", "point": [0.05, 0, 0]})"
+                 : std::string(R"(ground", "point": [0, 0, 0]})")) +
+              "}";
+  }
+  return R"({"bodies": [)" + bodies + R"(], "joints": [)" + joints +
+         R"(], "solver": {"integrator": "hht", "step": 1e-3}})";
+}
+
+// One factorization and one solve of a model's system matrix (Eq. 9 at its initial state) by
+// "klu" with the dense LU up to range(1) unknowns: range(1) = 0 is KLU's sparse path, a large
+// one the dense LU. range(0) links of the revolute chain (13 unknowns each), or range(0) = 0
+// for Andrews' squeezer. Where the two curves cross sets kDenseLimit.
+void linearSolver(benchmark::State& st) {
+  const int links = static_cast<int>(st.range(0));
+  auto sim = links ? fromText(revoluteChain(links), "hht", "chain")
+                   : load("andrews-squeezer.json", "hht");
+  auto& dae = sim->system();
+  State s;
+  consistentInitialConditions(dae, s, "klu");
+  dae.evaluate(0.0, s.q, s.v);
+  const int n = dae.numCoordinates(), m = dae.numConstraints();
+  dae.assembleKkt(Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(m), KktCoefficients{});
+  auto solver = makeKktSolver("klu", static_cast<int>(st.range(1)));
+  solver->analyze(dae.kkt(), dae.heldKktRows());
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(n + m), x(n + m);
+  for (auto _ : st) {
+    if (!solver->factorize(dae.kkt())) throw std::runtime_error("singular chain matrix");
+    x = b;
+    solver->solve(x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  st.counters["unknowns"] = n + m;
+  st.SetLabel(solver->method());
+}
+
 }  // namespace
 }  // namespace flexmbd
 
@@ -183,6 +231,12 @@ int registerScenes() {
   benchmark::RegisterBenchmark("beam-element/force+tangent", flexmbd::beamElementForce)->Arg(1);
   benchmark::RegisterBenchmark("plate-element/force", flexmbd::plateElementForce)->Arg(0);
   benchmark::RegisterBenchmark("plate-element/force+tangent", flexmbd::plateElementForce)->Arg(1);
+  for (int links : {0, 1, 2, 3, 4, 6, 8, 12, 16})
+    for (int dense : {0, 100000})
+      benchmark::RegisterBenchmark(dense ? "linear-solver/dense" : "linear-solver/klu",
+                                   flexmbd::linearSolver)
+          ->Args({links, dense})
+          ->Unit(benchmark::kMicrosecond);
   for (int window = 0; window < 2; ++window)
     for (int n : {64, 256, 1024, 4096, 10000})
       benchmark::RegisterBenchmark(window == 0 ? "cable-cantilever/hht/from-rest"

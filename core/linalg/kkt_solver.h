@@ -1,6 +1,7 @@
 // Sparse LU of the saddle-point (KKT) matrix of Eq. (9) and of the implicit integrators'
 // Newton matrix, over SuiteSparse. The pattern is analysed once (ordering: KLU's
-// BTF + AMD, or UMFPACK's symbolic step with AMD or METIS); each call factors numerically. With KLU, later
+// BTF + AMD, or UMFPACK's symbolic step with AMD or METIS); each call factors numerically.
+// With KLU, later
 // factorizations reuse the pivot sequence (klu_refactor, no allocation) and fall back to a
 // pivoting klu_factor when the reciprocal pivot growth degrades. Systems of at most 40
 // unknowns (rigid mechanisms, modal bodies) are factored by a dense LU with partial pivoting
@@ -48,8 +49,11 @@ class KktSolver {
   Eigen::VectorXd kept_b_;
 };
 
-// Systems of at most this many unknowns are factored by the dense LU (measured crossover
-// with KLU: docs/benchmarks.md, "Linear solver").
+// Systems of at most this many unknowns are factored by the dense LU. On a revolute chain's
+// matrix KLU is already faster from 26 unknowns (3.7 against 4.2 us; 39 unknowns: 7.0
+// against 9.7 us; docs/benchmarks.md, "Linear solver"), but KLU reports only exactly zero
+// pivots: with a limit of 24 it factored the free stubby cable of tests/extremes (30
+// unknowns, singular) without complaint. The dense LU's scaled pivot test is kept for them.
 constexpr int kDenseLimit = 40;
 
 // Above this many floating-point operations per unknown in KLU's estimate of its

@@ -48,7 +48,7 @@ TEST(KktSolver, StiffChainHeldByOneConstraintRowIsNotSingular) {
   // of the unscaled matrix span about a factor k (the springs next to the constraint's 1):
   // the dense LU's former test (smallest pivot under 1e-14 of the largest) called it singular
   // at k = 1e16 (ratio 1e-16), as it did the stubby ANCF cable of tests/extremes (stiffness
-  // entries near 4e11 N/m, ratio 9e-15 at its load step 7). N = 10 is the dense LU (at most 40 unknowns),
+  // entries near 4e11 N/m, ratio 9e-15 at its load step 7). N = 10 is the dense LU (at most kDenseLimit unknowns),
   // N = 60 KLU's sparse path; each block of the solution against its own size.
   for (const char* name : {"auto", "klu", "umfpack"})
     for (int N : {10, 60})
