@@ -226,6 +226,14 @@ def main():
             report("%s, wall per step, 2 threads vs 1" % label, t, o, "1 thread / 2 threads >= 1.6",
                    o / t >= 1.6)
 
+    if want("linsolve"):
+        # The 32 x 32 plate on one thread: the "auto" linear solver (UMFPACK with METIS here)
+        # against the previous build's KLU.
+        n, b = median_pair(lambda: per_step(NEW, plate(32, 1), 0.02, 0.06, "lsn", clock="wall_s")[0],
+                           lambda: per_step(BASE, plate(32), 0.02, 0.06, "lsb", clock="wall_s")[0],
+                           repeat)
+        report("ANCF plate 32 x 32, wall per step, 1 thread", n, b, "(linear solver)", True)
+
     if want("plate"):
         n, b = median_pair(lambda: gbench(new_dir, "plate-element/force\\+tangent/1"),
                            lambda: gbench(base_dir, "plate-element/force\\+tangent/1"), repeat)
