@@ -54,34 +54,18 @@ class KluSolver final : public KktSolver {
     int* Ai = const_cast<int*>(A.innerIndexPtr());
     double* Ax = const_cast<double*>(A.valuePtr());
     // Reuse the pivot sequence while it stays well conditioned (pivot growth checked on every
-    // 8th refactorization: the check costs a fifth of a refactorization). A refactorization
-    // does not scale the rows again (KLU's scale = -1): the pivot sequence chosen on the
-    // scaled matrix is the same sequence for the unscaled one (scaling row i by r_i scales
-    // row i of L and nothing else), so only the rounding differs. The growth is compared with
-    // the first unscaled refactorization's, on the same (unscaled) footing.
-    if (numeric_) {
-      common_.scale = -1;
-      const bool ok = klu_refactor(Ap, Ai, Ax, symbolic_, numeric_, &common_);
-      common_.scale = kScale;
-      if (ok && common_.status == KLU_OK) {
-        if (refactors_++ == 0) {
-          if (klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_) && common_.rgrowth > 0) {
-            rgrowth_unscaled_ = common_.rgrowth;
-            return true;
-          }
-        } else if (refactors_ % 8 != 0) {
-          return true;
-        } else if (klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_) &&
-                   common_.rgrowth > 1e-3 * rgrowth_unscaled_) {
-          return true;
-        }
-      }
+    // 8th refactorization: the check costs a fifth of a refactorization).
+    if (numeric_ && klu_refactor(Ap, Ai, Ax, symbolic_, numeric_, &common_)) {
+      if (++refactors_ % 8 != 0) return true;
+      if (klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_) &&
+          common_.rgrowth > 1e-3 * rgrowth_full_)
+        return true;
     }
     if (numeric_) klu_free_numeric(&numeric_, &common_);
-    common_.scale = kScale;
     numeric_ = klu_factor(Ap, Ai, Ax, symbolic_, &common_);
-    refactors_ = 0;
     if (!numeric_ || common_.status == KLU_SINGULAR) return false;
+    klu_rgrowth(Ap, Ai, Ax, symbolic_, numeric_, &common_);
+    rgrowth_full_ = common_.rgrowth;
     return true;
   }
 
@@ -137,10 +121,8 @@ class KluSolver final : public KktSolver {
   klu_common common_;
   klu_symbolic* symbolic_ = nullptr;
   klu_numeric* numeric_ = nullptr;
-  // KLU's row scaling of a pivoting factorization: by the largest entry of each row.
-  static constexpr int kScale = 2;
-  double rgrowth_unscaled_ = 1.0;  // growth of the first refactorization after klu_factor
-  long refactors_ = 0;             // refactorizations since the last klu_factor
+  double rgrowth_full_ = 1.0;
+  long refactors_ = 0;
   bool empty_ = false;
   // Dense path for systems up to dense_limit_ unknowns.
   int dense_limit_;
