@@ -137,10 +137,10 @@ class KluSolver final : public KktSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
-// UMFPACK: a multifrontal LU whose frontal matrices are updated by BLAS (dense kernels, on
-// as many threads as the BLAS library runs). Its symbolic analysis is done once; every
-// factorization is numeric. Solves do no iterative refinement (the Newton iteration refines),
-// into workspace allocated at analysis.
+// UMFPACK: a multifrontal LU whose frontal matrices are updated by BLAS's dense kernels. Its
+// symbolic analysis is done once; every factorization is numeric. Solves do no iterative
+// refinement (the Newton iteration refines), into workspace allocated at analysis; without
+// refinement UMFPACK does not read A in a solve (A_ is passed as its interface asks).
 class UmfpackSolver final : public KktSolver {
  public:
   explicit UmfpackSolver(int ordering) {
