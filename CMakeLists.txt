@@ -45,7 +45,12 @@ target_compile_options(flexmbd_core PRIVATE -Wall -Wextra)
 # too, and the flexmbd executable (main.cpp).
 file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/server/*.cpp)
 list(FILTER SERVER_SOURCES EXCLUDE REGEX "/main\\.cpp$")
-add_library(flexmbd_server STATIC ${SERVER_SOURCES})
+# server/openapi.json, compiled in (GET /api/openapi.json serves it); an edit reconfigures.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/server/openapi.json)
+file(READ ${PROJECT_SOURCE_DIR}/server/openapi.json FLEXMBD_OPENAPI_JSON)
+configure_file(${PROJECT_SOURCE_DIR}/server/openapi_document.cpp.in
+               ${PROJECT_BINARY_DIR}/generated/openapi_document.cpp @ONLY)
+add_library(flexmbd_server STATIC ${SERVER_SOURCES} ${PROJECT_BINARY_DIR}/generated/openapi_document.cpp)
 target_include_directories(flexmbd_server PUBLIC ${PROJECT_SOURCE_DIR}/server)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(flexmbd_server PUBLIC flexmbd_core PkgConfig::HTTPLIB

@@ -11,8 +11,16 @@
 
 #include <httplib.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -20,6 +28,7 @@
 
 #include "access.h"
 #include "model_store.h"
+#include "openapi_document.h"
 
 namespace flexmbd::server {
 
@@ -130,6 +139,7 @@ struct RestServer::Impl {
   SizeLimits sizeLimits() const { return {options.max_model_bytes, "serve --max-model-gb"}; }
   void routes();
   void access();
+  void responseLog();
   void runRoutes();
   void batchRoutes();
   void tradeoffRoutes();
@@ -177,6 +187,10 @@ void RestServer::Impl::routes() {
   http.Get("/api/schema", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(io::modelSchema(), "application/json");
   });
+  http.Get("/api/openapi.json", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(openApiDocument(), "application/json");
+  });
+  responseLog();
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "internal error";
     int status = 500;
@@ -252,6 +266,35 @@ namespace {
 // releases the stale one.
 thread_local std::optional<ClientSlot> t_slot;
 }  // namespace
+
+// With FLEXMBD_API_LOG=DIR in the environment, every /api/ response is appended to
+// DIR/responses-PID-N.jsonl as {"method", "path", "status", "content_type", "body"} (the body
+// when it is JSON and below 1 MB): the server tests' traffic, which tests/web/openapi.test.mjs
+// checks against server/openapi.json. Off (and free) without the variable.
+void RestServer::Impl::responseLog() {
+  const char* dir = std::getenv("FLEXMBD_API_LOG");
+  if (!dir || !*dir) return;
+  static std::atomic<int> servers{0};
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string path = std::string(dir) + "/responses-" + std::to_string(::getpid()) + "-" +
+                           std::to_string(servers++) + ".jsonl";
+  auto file = std::make_shared<std::ofstream>(path, std::ios::app);
+  auto mutex = std::make_shared<std::mutex>();
+  if (!*file) return;
+  http.set_logger([file, mutex](const httplib::Request& req, const httplib::Response& res) {
+    if (req.path.rfind("/api/", 0) != 0) return;
+    const std::string type = res.get_header_value("Content-Type");
+    json line{{"method", req.method}, {"path", req.path}, {"status", res.status},
+              {"content_type", type}};
+    if (type.rfind("application/json", 0) == 0 && res.body.size() < (1u << 20)) {
+      json body = json::parse(res.body, nullptr, false);
+      if (!body.is_discarded()) line["body"] = std::move(body);
+    }
+    std::lock_guard<std::mutex> lock(*mutex);
+    *file << line.dump() << "\n" << std::flush;
+  });
+}
 
 // Before any route (and before the body is read): the token on /api/ (401), then the
 // client's requests in flight (429). A refused request's body is never read: the answer asks
