@@ -44,10 +44,12 @@ const templates = Object.keys(doc.paths).map((p) => ({
   literal: !p.includes('{'),
 }));
 function operation(method, path) {
-  // A literal path wins over a template that also matches it.
+  // A literal path wins over a template that also matches it. HEAD is answered by the GET
+  // handler (httplib), without a body.
+  const m = method === 'HEAD' ? 'get' : method.toLowerCase();
   const matches = templates.filter((t) => t.regex.test(path)).sort((a, b) => b.literal - a.literal);
   for (const t of matches) {
-    const op = doc.paths[t.path][method.toLowerCase()];
+    const op = doc.paths[t.path][m];
     if (op) return { template: t.path, op };
   }
   return { template: matches[0]?.path ?? null, op: null };
@@ -91,7 +93,7 @@ function check(line) {
            (template ? ` (path ${template} has no ${method})` : '');
   }
   const key = op.responses[String(status)] ? String(status) : 'default';
-  const { response, at } = responseAt(template, method.toLowerCase(), key);
+  const { response, at } = responseAt(template, method === 'HEAD' ? 'get' : method.toLowerCase(), key);
   if (!response) return `${method} ${template} -> ${status}: status not documented`;
   if (line.body === undefined) return null;  // not JSON (CSV, SVG) or too large to log
   if (!response.content?.['application/json'])
@@ -121,7 +123,7 @@ test('every response the server tests received matches the document', (t) => {
   const problems = [];
   for (const line of lines) {
     const { op, template } = operation(line.method, line.path);
-    if (op) seen.add(`${line.method.toLowerCase()} ${template} ${line.status}`);
+    if (op) seen.add(`${line.method === 'HEAD' ? 'get' : line.method.toLowerCase()} ${template} ${line.status}`);
     const p = check(line);
     if (p && !problems.includes(p)) problems.push(p);
   }
