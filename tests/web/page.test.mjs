@@ -105,6 +105,39 @@ test('the seed scenes play, frames arrive, and the page keeps its frame rate', a
   assert.deepEqual(problems, []);
 });
 
+test('a mechanism written without shapes shows every link apart (stick figures, nothing hidden)', async () => {
+  // Andrews' squeezer (models/andrews-squeezer.json) has no shape keys: its seven links were
+  // drawn as 2 cm grey balls at their centres of mass, on top of one another. Each is now a
+  // stick figure to its joint points in a colour of its own (web/src/sticks.js). Reference:
+  // every link must show at least 40 pixels of its own in the fitted view, the joint markers
+  // drawn over them, and no two links share a colour.
+  const previous = await page.evaluate(() => window.flexmbd.run);
+  await page.selectOption('#model-select', 'andrews-squeezer');
+  await until(([r]) => window.flexmbd.model === 'andrews-squeezer' && window.flexmbd.run !== r &&
+                       window.flexmbd.scene?.model === 'andrews-squeezer' &&
+                       window.flexmbd.runStatus?.status === 'done', [previous]);
+  const links = await page.evaluate(() => window.flexmbd.scene.bodies
+    .filter((b) => b.kind === 'rigid' && (!b.shape || b.shape.type === 'none')).map((b) => b.name));
+  assert.equal(links.length, 7, links.join(', '));
+  const seen = await page.evaluate((names) => {
+    const v = window.flexmbd.viewer;
+    const sticks = {};
+    for (const d of v.drawables)
+      if (names.includes(d.body.name)) d.object.traverse((o) => { if (o.name === 'stick') sticks[d.body.name] = (sticks[d.body.name] ?? 0) + 1; });
+    return { pixels: names.map((n) => v.visiblePixels(n)), colours: v.bodyColours(), sticks };
+  }, links);
+  links.forEach((n, i) => {
+    assert.ok(seen.pixels[i] >= 40, `${n}: ${seen.pixels[i]} pixels in view`);
+    assert.ok((seen.sticks[n] ?? 0) >= 1, `${n}: no stick to a joint point`);
+  });
+  const colours = new Set(links.map((n) => seen.colours[n]));
+  assert.equal(colours.size, links.length, JSON.stringify(seen.colours));
+  console.log('andrews-squeezer, pixels in view per link: ' +
+              links.map((n, i) => `${n} ${seen.pixels[i]}`).join(', '));
+  await page.screenshot({ path: join(artifacts, 'andrews-squeezer.png') });
+  assert.deepEqual(problems, []);
+});
+
 test('a value is edited, saved and rerun; a bad value is refused at its path; the plot updates', async () => {
   await page.selectOption('#model-select', 'pendulum');
   await until(() => window.flexmbd.scene?.model === 'pendulum' && window.flexmbd.plots.length > 0);

@@ -7,6 +7,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import * as S from './shapes.js';
 import { JointMarkers, MARKER_SHARE } from './joints.js';
+import { distinctColour, jointPointsOf, sceneSize, stickFigure } from './sticks.js';
 
 // Colours per formulation; one the table does not name is drawn grey.
 export const FORMULATION_COLOURS = {
@@ -201,6 +202,7 @@ export class Viewer {
   setScene(scene) {
     this.clear();
     this.sceneInfo = scene;
+    this.shapeless = 0;  // rigid bodies drawn as stick figures so far (their colours)
     const g = scene.gravity ?? [0, 0, -9.81];
     // "Up" is against gravity (z by default).
     const gn = Math.hypot(...g);
@@ -260,7 +262,13 @@ export class Viewer {
       else if (s?.type === 'cylinder') {
         geometry = new THREE.CylinderGeometry(s.radius, s.radius, s.length, 24);
         geometry.rotateX(Math.PI / 2);  // three's cylinders run along y; ours along body z
-      } else geometry = new THREE.SphereGeometry(0.02, 12, 8);
+      } else {
+        // No shape: a stick figure to its joint points, in a colour of its own (sticks.js).
+        const own = new THREE.MeshStandardMaterial({ color: distinctColour(this.shapeless++),
+                                                     roughness: 0.6, metalness: 0.1 });
+        group.add(stickFigure(jointPointsOf(body.name, this.sceneInfo), sceneSize(this.sceneInfo), own));
+        return group;
+      }
       group.add(new THREE.Mesh(geometry, material));
     } else if (body.kind === 'beam') {
       const [a, b] = body.nodes;
@@ -389,6 +397,38 @@ export class Viewer {
     this.controls.update();
     this.renderer.render(this.scene, this.camera);
     ++this.renders;
+  }
+
+  // Pixels of body `name` in view, not hidden by another body (for tests): the body drawn
+  // in unlit pure red, everything else as it is, and the red pixels counted.
+  visiblePixels(name) {
+    const d = this.drawables.find((x) => x.body.name === name);
+    if (!d) return 0;
+    const red = new THREE.MeshBasicMaterial({ color: 0xff0000 });
+    const saved = [];
+    d.object.traverse((o) => { if (o.isMesh) { saved.push([o, o.material]); o.material = red; } });
+    this.render();
+    const gl = this.renderer.getContext();
+    const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+    const px = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    for (const [o, m] of saved) o.material = m;
+    red.dispose();
+    this.render();
+    let n = 0;
+    for (let i = 0; i < px.length; i += 4) if (px[i] > 230 && px[i + 1] < 40 && px[i + 2] < 40) ++n;
+    return n;
+  }
+
+  // Colours of the bodies' own materials, by body (for tests).
+  bodyColours() {
+    const out = {};
+    for (const d of this.drawables) {
+      let c = null;
+      d.object.traverse((o) => { if (!c && o.isMesh && o.material?.color) c = o.material.color.getHex(); });
+      out[d.body.name] = c;
+    }
+    return out;
   }
 
   // Share of canvas pixels that are not the background, and how many colours (for tests).
