@@ -132,6 +132,10 @@ test('a mechanism written without shapes shows every link apart (stick figures, 
   });
   const colours = new Set(links.map((n) => seen.colours[n]));
   assert.equal(colours.size, links.length, JSON.stringify(seen.colours));
+  // The legend's swatches show the links' own colours.
+  const swatches = await page.$$eval('#legend .swatch', (s) => s.map((x) => getComputedStyle(x).backgroundColor));
+  const hex = (rgb) => rgb.match(/\d+/g).slice(0, 3).reduce((a, x) => (a << 8) | Number(x), 0);
+  assert.deepEqual(swatches.map(hex), links.map((n) => seen.colours[n]));
   console.log('andrews-squeezer, pixels in view per link: ' +
               links.map((n, i) => `${n} ${seen.pixels[i]}`).join(', '));
   await page.screenshot({ path: join(artifacts, 'andrews-squeezer.png') });

@@ -1,4 +1,5 @@
-// The side panels built from a scene message: the bodies with their formulation's colour,
+// The side panels built from a scene message: the bodies with their formulation's colour (or
+// their own, for stick figures),
 // the modal bodies' mode buttons (animating a mode shape), and the plottable columns.
 import { app, $ } from './app.js';
 import { FORMULATION_COLOURS } from './viewer.js';
@@ -6,11 +7,15 @@ import { FORMULATION_COLOURS } from './viewer.js';
 export function buildLegend(scene) {
   const ul = $('legend');
   ul.innerHTML = '';
+  // A body drawn in a colour of its own (a stick figure, sticks.js) shows that colour.
+  const drawn = app.viewer?.bodyColours?.() ?? {};
   for (const b of scene.bodies) {
     const li = document.createElement('li');
     const sw = document.createElement('span');
     sw.className = 'swatch';
-    sw.style.background = '#' + (FORMULATION_COLOURS[b.formulation] ?? 0x777777).toString(16).padStart(6, '0');
+    const own = b.kind === 'rigid' && (!b.shape || b.shape.type === 'none') ? drawn[b.name] : null;
+    const colour = own ?? FORMULATION_COLOURS[b.formulation] ?? 0x777777;
+    sw.style.background = '#' + colour.toString(16).padStart(6, '0');
     li.append(sw, `${b.name}: ${b.formulation} (${b.size} coordinates)`);
     ul.append(li);
   }
