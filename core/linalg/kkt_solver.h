@@ -1,9 +1,8 @@
 // Sparse LU of the saddle-point (KKT) matrix of Eq. (9) and of the implicit integrators'
 // Newton matrix, over SuiteSparse. The pattern is analysed once (ordering: KLU's
 // BTF + AMD, or UMFPACK's symbolic step with AMD or METIS); each call factors numerically.
-// With KLU, later
-// factorizations reuse the pivot sequence (klu_refactor, no allocation) and fall back to a
-// pivoting klu_factor when the reciprocal pivot growth degrades. Systems of at most 40
+// With KLU, later factorizations reuse the pivot sequence (klu_refactor, no allocation) and
+// fall back to a pivoting klu_factor when the reciprocal pivot growth degrades. Systems of at most 40
 // unknowns (rigid mechanisms, modal bodies) are factored by a dense LU with partial pivoting
 // instead, which is faster than the sparse bookkeeping at that size; it equilibrates rows and
 // columns first, so that its singularity test does not depend on their units. Rows held at

@@ -43,10 +43,13 @@ const templates = Object.keys(doc.paths).map((p) => ({
   regex: new RegExp('^' + p.replace(/[.]/g, '\\.').replace(/\{[^}]+\}/g, '[^/]+') + '$'),
   literal: !p.includes('{'),
 }));
+// The document's method of a logged one: HEAD is answered by the GET handler (httplib),
+// without a body.
+const docMethod = (method) => (method === 'HEAD' ? 'get' : method.toLowerCase());
+
 function operation(method, path) {
-  // A literal path wins over a template that also matches it. HEAD is answered by the GET
-  // handler (httplib), without a body.
-  const m = method === 'HEAD' ? 'get' : method.toLowerCase();
+  // A literal path wins over a template that also matches it.
+  const m = docMethod(method);
   const matches = templates.filter((t) => t.regex.test(path)).sort((a, b) => b.literal - a.literal);
   for (const t of matches) {
     const op = doc.paths[t.path][m];
@@ -93,7 +96,7 @@ function check(line) {
            (template ? ` (path ${template} has no ${method})` : '');
   }
   const key = op.responses[String(status)] ? String(status) : 'default';
-  const { response, at } = responseAt(template, method === 'HEAD' ? 'get' : method.toLowerCase(), key);
+  const { response, at } = responseAt(template, docMethod(method), key);
   if (!response) return `${method} ${template} -> ${status}: status not documented`;
   if (line.body === undefined) return null;  // not JSON (CSV, SVG) or too large to log
   if (!response.content?.['application/json'])
@@ -123,7 +126,7 @@ test('every response the server tests received matches the document', (t) => {
   const problems = [];
   for (const line of lines) {
     const { op, template } = operation(line.method, line.path);
-    if (op) seen.add(`${line.method === 'HEAD' ? 'get' : line.method.toLowerCase()} ${template} ${line.status}`);
+    if (op) seen.add(`${docMethod(line.method)} ${template} ${line.status}`);
     const p = check(line);
     if (p && !problems.includes(p)) problems.push(p);
   }

@@ -8,13 +8,12 @@ export function buildLegend(scene) {
   const ul = $('legend');
   ul.innerHTML = '';
   // A body drawn in a colour of its own (a stick figure, sticks.js) shows that colour.
-  const drawn = app.viewer?.bodyColours?.() ?? {};
+  const drawn = app.viewer?.bodyColours?.(true) ?? {};
   for (const b of scene.bodies) {
     const li = document.createElement('li');
     const sw = document.createElement('span');
     sw.className = 'swatch';
-    const own = b.kind === 'rigid' && (!b.shape || b.shape.type === 'none') ? drawn[b.name] : null;
-    const colour = own ?? FORMULATION_COLOURS[b.formulation] ?? 0x777777;
+    const colour = drawn[b.name] ?? FORMULATION_COLOURS[b.formulation] ?? 0x777777;
     sw.style.background = '#' + colour.toString(16).padStart(6, '0');
     li.append(sw, `${b.name}: ${b.formulation} (${b.size} coordinates)`);
     ul.append(li);

@@ -420,12 +420,14 @@ export class Viewer {
     return n;
   }
 
-  // Colours of the bodies' own materials, by body (for tests).
-  bodyColours() {
+  // Colours of the bodies' own materials, by body; with `sticksOnly`, of the bodies drawn as
+  // stick figures only (sticks.js; the legend shows those).
+  bodyColours(sticksOnly = false) {
     const out = {};
     for (const d of this.drawables) {
+      if (sticksOnly && !d.object.getObjectByName('stick-figure')) continue;
       let c = null;
-      d.object.traverse((o) => { if (!c && o.isMesh && o.material?.color) c = o.material.color.getHex(); });
+      d.object.traverse((o) => { if (c === null && o.isMesh && o.material?.color) c = o.material.color.getHex(); });
       out[d.body.name] = c;
     }
     return out;
