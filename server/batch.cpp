@@ -194,6 +194,15 @@ std::string batchCsv(const Batch& b) {
 
 json batchJson(const Batch& b) {
   const std::vector<std::string> header = tableHeader(b);
+  // A batch is done once every run has ended (interrupted when one was), else running.
+  // Counted before the rows are read: runs only ever go from running to ended, so a batch
+  // reported done never carries a row still reported running (the other order raced).
+  const std::size_t finished = b.finished();
+  const bool cut = std::any_of(b.runs.begin(), b.runs.end(),
+                               [](const auto& r) { return r->state() == JobStatus::interrupted; });
+  const JobStatus status = finished < b.runs.size() ? JobStatus::running
+                           : cut                     ? JobStatus::interrupted
+                                                     : JobStatus::done;
   json rows = json::array();
   for (std::size_t k = 0; k < b.runs.size(); ++k) {
     const auto& run = b.runs[k];
@@ -225,13 +234,6 @@ json batchJson(const Batch& b) {
       if (!row.contains(it.key())) row[it.key()] = it.value();
     rows.push_back(std::move(row));
   }
-  // A batch is done once every run has ended (interrupted when one was), else running.
-  const std::size_t finished = b.finished();
-  const bool cut = std::any_of(b.runs.begin(), b.runs.end(),
-                               [](const auto& r) { return r->state() == JobStatus::interrupted; });
-  const JobStatus status = finished < b.runs.size() ? JobStatus::running
-                           : cut                     ? JobStatus::interrupted
-                                                     : JobStatus::done;
   return json{{"id", b.id},         {"model", b.model},         {"executor", b.executor},
               {"paths", b.paths},   {"columns", header},        {"status", toString(status)},
               {"finished", finished}, {"count", b.runs.size()}, {"rows", rows}};

@@ -283,6 +283,37 @@ TEST(RestRuns, ABatchSweepsTheCartesianProductAndSummarizesEachRun) {
   EXPECT_EQ(c.Post("/api/batch", bad.dump(), "application/json")->status, 400);
 }
 
+TEST(RestRuns, ABatchReportedDoneNeverCarriesARowStillRunning) {
+  // Polled as fast as it answers while its runs end: every reply counts no more runs ended
+  // ("finished") than its rows show ended, so a batch reported done has every row done. (The
+  // batch was once counted after its rows were read: a run ending in between gave a done
+  // batch with a row still running, which a client comparing tables then saw.)
+  LiveServer s;
+  s.writeModel("pend", kPendulum);
+  httplib::Client c("127.0.0.1", s.port);
+  nlohmann::ordered_json body;
+  body["model"] = "pend";
+  body["set"] = {{"solver.t_end", 4.0}};
+  body["sweep"] = {{"solver.step", {1e-3, 2e-3, 5e-4, 2.5e-3}}, {"bodies.ball.mass", {1, 2, 3, 4}}};
+  const json started = post(c, "/api/batch", body, 202);
+  const std::string path = "/api/batch/" + started["id"].get<std::string>();
+  int replies = 0;
+  json b;
+  for (int i = 0; i < 20000; ++i) {
+    auto r = c.Get(path.c_str());
+    ASSERT_TRUE(r);
+    b = json::parse(r->body);
+    ++replies;
+    std::size_t ended = 0;
+    for (const auto& row : b["rows"]) ended += row["status"] != "running" && row["status"] != "queued";
+    ASSERT_GE(ended, b["finished"].get<std::size_t>()) << b.dump(1);
+    if (b["status"] != "running") break;
+  }
+  EXPECT_EQ(b["status"], "done");
+  EXPECT_EQ(b["finished"], 16);
+  EXPECT_GT(replies, 16) << "the batch ended before it was polled while running";
+}
+
 TEST(RestRuns, ABatchNamesItsExecutorAndADeleteCancelsEveryRunOfIt) {
   // docs/server.md, "Batches": the executor per request (local here: this server has no
   // spool, so slurm is a 400 and nothing is queued), DELETE /api/batch/{id}, and a swept

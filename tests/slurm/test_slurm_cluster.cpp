@@ -200,6 +200,7 @@ TEST(Slurm, ASixteenRunSweepOnSlurmEqualsTheLocalTable) {
   ASSERT_EQ(remote->status, 202) << remote->body;
   const std::string lid = json::parse(local->body)["id"], rid = json::parse(remote->body)["id"];
   const json lb = waitBatch(c, lid, 120), rb = waitBatch(c, rid, 120);
+  ASSERT_EQ(lb.value("status", ""), "done") << lb.dump(1);
   ASSERT_EQ(rb.value("status", ""), "done") << rb.dump(1);
   EXPECT_EQ(rb["count"], 16);
   EXPECT_EQ(rb["executor"], "slurm");
