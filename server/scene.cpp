@@ -152,6 +152,39 @@ json jointsJson(const Model& sys, const spec::Model& model,
   return joints;
 }
 
+// The scene's force elements: name, type, and where they act, in the terms of a joint's
+// sides (`at` for a point force or torque; `at_a`, `at_b` for the elements between two points),
+// with `position` (and `position_b`) world at t = 0. The page draws a shapeless rigid body's
+// stick figure to these points too.
+json forcesJson(const Model& sys, const spec::Model& model,
+                const std::map<std::string, const spec::Body*>& specs) {
+  const auto specOf = [&](const std::string& name) -> const spec::Body* {
+    const auto it = specs.find(name);
+    return it == specs.end() ? nullptr : it->second;
+  };
+  json forces = json::array();
+  for (const auto& f : model.forces) {
+    json j{{"name", f.name}, {"type", spec::forceTypeName(f.type)}};
+    if (f.type == spec::ForceType::PointForce || f.type == spec::ForceType::Torque) {
+      const Eigen::Vector3d p_W = resolvePoint(model, f.at, Mat3::Identity(), nullptr).p_W;
+      j["body"] = f.at.body;
+      j["position"] = arr(p_W);
+      j["at"] = jointSide(sys, specOf(f.at.body), f.at, p_W, std::nullopt);
+    } else {
+      const Eigen::Vector3d pa_W = resolvePoint(model, f.a, Mat3::Identity(), nullptr).p_W;
+      const Eigen::Vector3d pb_W = resolvePoint(model, f.b, Mat3::Identity(), &pa_W).p_W;
+      j["a"] = f.a.body;
+      j["b"] = f.b.body;
+      j["position"] = arr(pa_W);
+      j["position_b"] = arr(pb_W);
+      j["at_a"] = jointSide(sys, specOf(f.a.body), f.a, pa_W, std::nullopt);
+      j["at_b"] = jointSide(sys, specOf(f.b.body), f.b, pb_W, std::nullopt);
+    }
+    forces.push_back(std::move(j));
+  }
+  return forces;
+}
+
 }  // namespace
 
 std::string sceneMessage(Simulation& sim, const std::string& run_id,
@@ -184,6 +217,7 @@ std::string sceneMessage(Simulation& sim, const std::string& run_id,
   }
 
   json joints = jointsJson(sys, model, specs);
+  json forces = forcesJson(sys, model, specs);
 
   const spec::Solver& so = model.solver;
   json scene{{"type", "scene"},
@@ -198,6 +232,7 @@ std::string sceneMessage(Simulation& sim, const std::string& run_id,
                {"bytes", frameBytes(n)}}},
              {"bodies", std::move(bodies)},
              {"joints", std::move(joints)},
+             {"forces", std::move(forces)},
              {"columns", sim.columns()}};
   return scene.dump();
 }

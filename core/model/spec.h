@@ -151,6 +151,13 @@ struct Joint {
 
 enum class ForceType { PointForce, Torque, SpringDamper, RotationalSpringDamper, Bushing, Contact };
 
+// The model format's name of a force type ("spring_damper").
+inline const char* forceTypeName(ForceType t) {
+  static const char* const names[] = {"point_force", "torque", "spring_damper",
+                                      "rotational_spring_damper", "bushing", "contact"};
+  return names[static_cast<int>(t)];
+}
+
 struct Force {
   std::string path;
   std::string name;

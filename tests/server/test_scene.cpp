@@ -130,6 +130,43 @@ TEST(Scene, AJointOnAnAncfBeamCarriesItsAxisAlongTheDirectorsAndAFreePointIsCoin
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(world[i].get<double>(), expected[i], 1e-12);
 }
 
+TEST(Scene, ForceElementsGiveWhereTheyActOnEachBodyInTheTermsOfAJointsSides) {
+  // Reference: the model above plus a spring from the link's point (0.1, 0, 0) (body axes) to
+  // the beam's s = 1 end, and a point force at the link's CM. The link's body x axis is world
+  // y (a quarter turn about z, CM at (0, 0, -0.25)), so its point is at world (0, 0.1, -0.25);
+  // the beam's s = 1 end is at world (0.5, 0, -0.5).
+  std::string model = kLinkAndBeam;
+  const std::string last = R"J("b": {"body": "link", "point": [0, 0, -0.25]}})J";
+  const std::size_t at = model.find(last) + last.size();
+  const std::size_t close = model.find(']', at);
+  model.insert(close + 1, R"J(,
+  "forces": [{"name": "spring", "type": "spring_damper", "stiffness": 10,
+              "a": {"body": "link", "point": [0.1, 0, 0]}, "b": {"body": "rod", "s": 1}},
+             {"name": "push", "type": "point_force", "direction": [1, 0, 0], "value": "1",
+              "at": {"body": "link"}}])J");
+  auto sim = test::build(model);
+  const json forces = json::parse(sceneMessage(*sim, "r1", "m")).at("forces");
+  ASSERT_EQ(forces.size(), 2u) << forces.dump();
+  const auto near = [](const json& a, std::initializer_list<double> b) {
+    ASSERT_EQ(a.size(), b.size()) << a.dump();
+    int i = 0;
+    for (double x : b) EXPECT_NEAR(a[i++].get<double>(), x, 1e-12) << a.dump();
+  };
+  const json& spring = forces[0];
+  EXPECT_EQ(spring.at("type"), "spring_damper");
+  EXPECT_EQ(spring.at("a"), "link");
+  EXPECT_EQ(spring.at("b"), "rod");
+  near(spring.at("position"), {0, 0.1, -0.25});
+  near(spring.at("position_b"), {0.5, 0, -0.5});
+  near(spring.at("at_a").at("local"), {0.1, 0, 0});
+  EXPECT_EQ(spring.at("at_b").at("s"), 1.0);
+  const json& push = forces[1];
+  EXPECT_EQ(push.at("type"), "point_force");
+  EXPECT_EQ(push.at("body"), "link");
+  near(push.at("at").at("local"), {0, 0, 0});
+  near(push.at("position"), {0, 0, -0.25});
+}
+
 TEST(Scene, TheGearTrainsJointsNameTheirTypesAndTheGearNamesTheJointsItRelates) {
   // Reference: models/gear-train.json: a gear and a coupler carry their related joints' names
   // and no point; the revolutes carry their axis (world z).

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as THREE from '../../web/node_modules/three/build/three.module.js';
 
-import { BALL_SHARE, STICK_SHARE, distinctColour, jointPointsOf, sceneSize, stickFigure }
+import { BALL_SHARE, STICK_SHARE, distinctColour, attachmentPointsOf, sceneSize, stickFigure }
   from '../../web/src/sticks.js';
 
 const scene = {
@@ -21,9 +21,23 @@ const scene = {
 };
 
 test('a body\'s joint points come from both sides of its joints, each once', () => {
-  assert.deepEqual(jointPointsOf('crank', scene), [[-0.01, 0, 0], [0.02, 0.005, 0]]);
-  assert.deepEqual(jointPointsOf('rod', scene), [[-0.02, 0, 0]]);
-  assert.deepEqual(jointPointsOf('ground', scene), []);
+  assert.deepEqual(attachmentPointsOf('crank', scene), [[-0.01, 0, 0], [0.02, 0.005, 0]]);
+  assert.deepEqual(attachmentPointsOf('rod', scene), [[-0.02, 0, 0]]);
+  assert.deepEqual(attachmentPointsOf('ground', scene), []);
+});
+
+test('force elements add their points: a spring\'s two ends and a point force\'s point', () => {
+  // The crank's two joint points plus a spring from it to the rod and a force on the rod.
+  const withForces = { ...scene, forces: [
+    { name: 's', type: 'spring_damper', a: 'crank', b: 'rod', position: [0.01, 0, 0], position_b: [0.06, 0.08, 0],
+      at_a: { local: [0.0, 0.01, 0] }, at_b: { local: [0.01, 0, 0] } },
+    { name: 'f', type: 'point_force', body: 'rod', position: [0.03, 0.04, 0], at: { local: [-0.02, 0, 0] } },
+  ] };
+  assert.deepEqual(attachmentPointsOf('crank', withForces), [[-0.01, 0, 0], [0.02, 0.005, 0], [0.0, 0.01, 0]]);
+  // The rod's force point is its joint point again: one stick.
+  assert.deepEqual(attachmentPointsOf('rod', withForces), [[-0.02, 0, 0], [0.01, 0, 0]]);
+  // The spring's far end widens the scene to the 6-8-10 box.
+  assert.ok(Math.abs(sceneSize(withForces) - 0.1) < 1e-12);
 });
 
 test('the scene size is the diagonal of its joint points, 1 m without any', () => {
@@ -32,7 +46,7 @@ test('the scene size is the diagonal of its joint points, 1 m without any', () =
 });
 
 test('the sticks run from the centre of mass to each point, sized from the scene', () => {
-  const points = jointPointsOf('crank', scene);
+  const points = attachmentPointsOf('crank', scene);
   const g = stickFigure(points, 0.05, new THREE.MeshBasicMaterial());
   const [ball, ...sticks] = g.children;
   assert.equal(sticks.length, 2);

@@ -7,7 +7,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import * as S from './shapes.js';
 import { JointMarkers, MARKER_SHARE } from './joints.js';
-import { distinctColour, jointPointsOf, sceneSize, stickFigure } from './sticks.js';
+import { distinctColour, attachmentPointsOf, sceneSize, stickFigure } from './sticks.js';
 
 // Colours per formulation; one the table does not name is drawn grey.
 export const FORMULATION_COLOURS = {
@@ -266,7 +266,7 @@ export class Viewer {
         // No shape: a stick figure to its joint points, in a colour of its own (sticks.js).
         const own = new THREE.MeshStandardMaterial({ color: distinctColour(this.shapeless++),
                                                      roughness: 0.6, metalness: 0.1 });
-        group.add(stickFigure(jointPointsOf(body.name, this.sceneInfo), sceneSize(this.sceneInfo), own));
+        group.add(stickFigure(attachmentPointsOf(body.name, this.sceneInfo), sceneSize(this.sceneInfo), own));
         return group;
       }
       group.add(new THREE.Mesh(geometry, material));
