@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/matrix_market_io.h"
 #include "io/model_io_tables.h"
 
 namespace flexmbd::io {
@@ -306,19 +307,77 @@ std::optional<spec::DofMatrix> readTriplets(const Json& v, const std::string& pa
   return m;
 }
 
-std::optional<spec::DofMatrix> readMatrix(ObjectReader& r, const std::string& key, int nodes) {
+using FileReader = std::function<std::string(const std::string&)>;
+
+// A matrix from a Matrix Market file: square, sized like the dense and triplet forms,
+// symmetric (a "general" file's two triangles must agree).
+std::optional<spec::DofMatrix> readMatrixMarket(const std::string& name, const std::string& path,
+                                                int nodes, const FileReader& read,
+                                                Issues& issues) {
+  if (!read) {
+    issues.push_back({path, "a file name is accepted only in a modes file read from disk"});
+    return std::nullopt;
+  }
+  std::string text;
+  try {
+    text = read(name);
+  } catch (const std::exception& e) {
+    issues.push_back({path, e.what()});
+    return std::nullopt;
+  }
+  CoordinateMatrix c;
+  const auto inner = parseMatrixMarket(text, c);
+  for (const auto& i : inner)
+    issues.push_back({path, name + ": " + (i.path.empty() ? "" : i.path + ": ") + i.message});
+  if (!inner.empty()) return std::nullopt;
+  const std::string size = c.rows != c.columns ? "must be square" : sizeProblem(c.rows, nodes);
+  if (!size.empty()) {
+    issues.push_back({path, name + ": " + std::to_string(c.rows) + " x " +
+                                std::to_string(c.columns) + ": " + size});
+    return std::nullopt;
+  }
+  spec::DofMatrix m;
+  m.path = path;
+  m.size = c.rows;
+  m.triplets = true;
+  m.values.assign(static_cast<std::size_t>(m.size) * static_cast<std::size_t>(m.size), 0.0);
+  for (std::size_t k = 0; k < c.value.size(); ++k) {
+    const auto at = [&m](int i, int j) -> double& {
+      return m.values[static_cast<std::size_t>(i) * static_cast<std::size_t>(m.size) +
+                      static_cast<std::size_t>(j)];
+    };
+    at(c.row[k], c.column[k]) += c.value[k];
+    if (c.symmetric && c.row[k] != c.column[k]) at(c.column[k], c.row[k]) += c.value[k];
+  }
+  if (auto ij = asymmetry(m.values, m.size)) {
+    issues.push_back({path, name + ": not symmetric: (" + std::to_string(ij->first + 1) + ", " +
+                                std::to_string(ij->second + 1) + ") is " +
+                                formatNumber(m(ij->first, ij->second)) + " but (" +
+                                std::to_string(ij->second + 1) + ", " +
+                                std::to_string(ij->first + 1) + ") is " +
+                                formatNumber(m(ij->second, ij->first)) + " (indices from 1)"});
+    return std::nullopt;
+  }
+  symmetrize(m.values, m.size);
+  return m;
+}
+
+std::optional<spec::DofMatrix> readMatrix(ObjectReader& r, const std::string& key, int nodes,
+                                          const FileReader& read) {
   const Json* v = r.take(key, kOptional);
   if (!v) return std::nullopt;
   if (v->is_array()) return readDense(*v, r.pathOf(key), nodes, r.issues());
   if (v->is_object()) return readTriplets(*v, r.pathOf(key), nodes, r.issues());
+  if (v->is_string())
+    return readMatrixMarket(v->get<std::string>(), r.pathOf(key), nodes, read, r.issues());
   r.error(key,
-          "must be an array of rows, or an object {\"size\": n, \"entries\": [[row, column, "
-          "value], ...]}");
+          "must be an array of rows, an object {\"size\": n, \"entries\": [[row, column, "
+          "value], ...]}, or the name of a Matrix Market file");
   return std::nullopt;
 }
 
 // Where the modes come from: `modes`, or `stiffness` with an optional `mass_matrix`.
-void readSource(ObjectReader& r, spec::ModesData& out, int nodes) {
+void readSource(ObjectReader& r, spec::ModesData& out, int nodes, const FileReader& read) {
   const bool modes = r.has("modes"), stiffness = r.has("stiffness"), mass = r.has("mass_matrix");
   if (modes && stiffness) {
     r.error("stiffness",
@@ -335,8 +394,8 @@ void readSource(ObjectReader& r, spec::ModesData& out, int nodes) {
               "(and mass_matrix) instead");
   }
   readModes(r, out, nodes);
-  out.stiffness = readMatrix(r, "stiffness", nodes);
-  out.mass_matrix = readMatrix(r, "mass_matrix", nodes);
+  out.stiffness = readMatrix(r, "stiffness", nodes, read);
+  out.mass_matrix = readMatrix(r, "mass_matrix", nodes, read);
   if (out.stiffness && out.mass_matrix && out.stiffness->size != out.mass_matrix->size) {
     r.error("mass_matrix", "must have the size of stiffness (" +
                                std::to_string(out.stiffness->size) + " rows), not " +
@@ -347,6 +406,11 @@ void readSource(ObjectReader& r, spec::ModesData& out, int nodes) {
 }  // namespace
 
 std::vector<spec::Issue> parseModesFile(const std::string& text, spec::ModesData& out) {
+  return parseModesFile(text, out, nullptr);
+}
+
+std::vector<spec::Issue> parseModesFile(const std::string& text, spec::ModesData& out,
+                                        const FileReader& readReferenced) {
   out = spec::ModesData{};
   Issues issues;
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
@@ -360,7 +424,7 @@ std::vector<spec::Issue> parseModesFile(const std::string& text, spec::ModesData
   // Nodes first: the shapes and matrices are sized by them.
   if (auto d = r.string("description", kOptional, true)) out.description = *d;
   const int nodes = readNodes(r, out);
-  readSource(r, out, nodes);
+  readSource(r, out, nodes, readReferenced);
   r.finish();
   return issues;
 }

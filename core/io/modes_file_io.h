@@ -4,6 +4,7 @@
 // This header does not expose the JSON library: engine code may include it.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,5 +24,14 @@ namespace flexmbd::io {
 // positive semidefinite stiffness) are checked by basisFromModesData. Does not throw on bad
 // input.
 std::vector<spec::Issue> parseModesFile(const std::string& text, spec::ModesData& out);
+
+// As above, and `stiffness` or `mass_matrix` may also be a string: the name of a Matrix Market
+// file (io/matrix_market_io.h), whose text `readReferenced(name)` returns (it throws
+// std::exception when the file cannot be read; the message is reported at the key). Its
+// problems are reported as "stiffness: K.mtx: line 7: ...". Without `readReferenced` (the
+// overload above) a string is an error.
+std::vector<spec::Issue> parseModesFile(
+    const std::string& text, spec::ModesData& out,
+    const std::function<std::string(const std::string&)>& readReferenced);
 
 }  // namespace flexmbd::io

@@ -59,10 +59,27 @@ struct DofMatrix {
   }
 };
 
+// A large sparse symmetric matrix over the node dofs of a solid mesh (3 per node, node-major:
+// dof k of node i is 3 i + k), one triangle stored (row <= column), for Craig-Bampton modes
+// computed from another program's matrices (CalculiX's .sti and .mas).
+struct SparseDofMatrix {
+  std::string path;  // "beam.sti"
+  int size = 0;      // 3 times the number of nodes
+  std::vector<int> rows, columns;  // from 0, row <= column
+  std::vector<double> values;
+};
+
 // The whole file: `nodes`, and either `modes` or `stiffness` (with an optional `mass_matrix`;
 // without it the lumped node masses and inertias are the mass matrix).
 struct ModesData {
   std::string description;
+  // The nodes have no rotational dofs (a solid mesh, e.g. CalculiX's .frd): the rotation at a
+  // point of a beam is the least-squares rigid rotation of the nodes of its cross-section.
+  bool solid = false;
+  // A solid mesh's stiffness (N/m) and consistent mass (kg) matrices over the node
+  // translations, when the other program wrote them: Craig-Bampton modes are computed from
+  // them (`modes` still holds the other program's free modes).
+  std::optional<SparseDofMatrix> solid_stiffness, solid_mass;
   std::vector<ModesNode> nodes;
   std::vector<ModeShapeData> modes;      // empty when the file gives matrices
   std::optional<DofMatrix> stiffness;    // N/m, N/rad, N m/rad over the node dofs

@@ -3,7 +3,9 @@
 
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bodies/modal/modes_file.h"
 #include "io/model_io_test_util.h"
@@ -302,6 +304,64 @@ TEST(ModesFileIo, TheDocumentedExampleIsValid) {
       basisFromModesData(d, 2, [](double s, double) { return Eigen::Vector3d(s - 0.5, 0.0, 0.0); });
   EXPECT_EQ(b.description.find("not orthogonal"), std::string::npos) << b.description;
   EXPECT_EQ(b.at(1.0, 0.0).u0, Eigen::Vector3d(0.5, 0.0, 0.0));
+}
+
+// Matrix Market files named in the JSON (read through the caller's reader, relative to the
+// modes file). Reference: the same matrix given inline as triplets.
+TEST(ModesFileIo, MatricesFromMatrixMarketFiles) {
+  const std::string K =
+      "%%MatrixMarket matrix coordinate real symmetric\n% 2 nodes, 3 dofs each\n6 6 3\n"
+      "1 1 2.5\n4 1 -2.5\n4 4 2.5\n";
+  const std::string M = "%%MatrixMarket matrix coordinate real general\n6 6 6\n"
+                        "1 1 1\n2 2 1\n3 3 1\n4 4 1\n5 5 1\n6 6 1\n";
+  std::vector<std::string> asked;
+  const auto read = [&](const std::string& name) {
+    asked.push_back(name);
+    if (name == "K.mtx") return K;
+    if (name == "M.mtx") return M;
+    throw std::runtime_error("cannot read " + name);
+  };
+  spec::ModesData d;
+  const std::string text = "{ \"nodes\": " + nodes(2) +
+                           ", \"stiffness\": \"K.mtx\", \"mass_matrix\": \"M.mtx\" }";
+  const Issues issues = parseModesFile(text, d, read);
+  ASSERT_TRUE(issues.empty()) << listIssues(issues);
+  EXPECT_EQ(asked, (std::vector<std::string>{"K.mtx", "M.mtx"}));
+  ASSERT_TRUE(d.stiffness && d.mass_matrix);
+  EXPECT_EQ(d.stiffness->size, 6);
+  EXPECT_DOUBLE_EQ((*d.stiffness)(0, 3), -2.5);  // mirrored from the lower triangle
+  EXPECT_DOUBLE_EQ((*d.stiffness)(3, 0), -2.5);
+  EXPECT_DOUBLE_EQ((*d.stiffness)(1, 1), 0.0);
+  spec::ModesData inline_data;
+  ASSERT_TRUE(parseModesFile("{ \"nodes\": " + nodes(2) +
+                                 ", \"stiffness\": { \"size\": 6, \"entries\": [[0, 0, 2.5], "
+                                 "[0, 3, -2.5], [3, 3, 2.5]] } }",
+                             inline_data)
+                  .empty());
+  EXPECT_EQ(d.stiffness->values, inline_data.stiffness->values);
+}
+
+TEST(ModesFileIo, MatrixMarketProblemsNameTheKeyFileAndLine) {
+  const auto read = [](const std::string& name) -> std::string {
+    if (name == "bad.mtx")
+      return "%%MatrixMarket matrix coordinate real symmetric\n6 6 2\n1 1 1\n7 1 1\n";
+    if (name == "small.mtx") return "%%MatrixMarket matrix coordinate real symmetric\n4 4 1\n1 1 1\n";
+    if (name == "skew.mtx")
+      return "%%MatrixMarket matrix coordinate real general\n6 6 2\n1 2 1\n2 1 3\n";
+    throw std::runtime_error("no such file: " + name);
+  };
+  const auto issues = [&](const std::string& file) {
+    spec::ModesData d;
+    return parseModesFile("{ \"nodes\": " + nodes(2) + ", \"stiffness\": \"" + file + "\" }", d, read);
+  };
+  EXPECT_TRUE(hasIssue(issues("bad.mtx"), "stiffness", "bad.mtx: line 4: index (7, 1) outside"));
+  EXPECT_TRUE(hasIssue(issues("small.mtx"), "stiffness", "3 or 6 rows per node"));
+  EXPECT_TRUE(hasIssue(issues("skew.mtx"), "stiffness", "not symmetric: (1, 2) is 1 but (2, 1) is 3"));
+  EXPECT_TRUE(hasIssue(issues("gone.mtx"), "stiffness", "no such file: gone.mtx"));
+  // Without a reader (text that is not from a file), a name is an error.
+  spec::ModesData d;
+  EXPECT_TRUE(hasIssue(parseModesFile("{ \"nodes\": " + nodes(2) + ", \"stiffness\": \"K.mtx\" }", d),
+                       "stiffness", "only in a modes file read from disk"));
 }
 
 }  // namespace

@@ -101,9 +101,18 @@ bool modalBasis(const spec::Body& b, const BodyContext& context, ModalBodyData& 
       // Modes from a file: the frame as for the built-in FE models.
       const double L = (specVec(b.to) - specVec(b.from)).norm();
       const double a = specVec(b.u).norm(), c = specVec(b.v).norm();
-      d.basis = basisFromModesData(*f.modes_data, f.modes, [=](double s, double v) {
-        return beam ? Vec3((s - 0.5) * L, 0, 0) : Vec3((s - 0.5) * a, (v - 0.5) * c, 0);
-      });
+      ModesFileOptions options;
+      options.mode_set = f.mode_set;
+      for (const Attachment& at : context.attachments) {
+        options.interface_s.push_back(at.at[0]);
+        options.interface_rotations.push_back(at.rotations);
+      }
+      d.basis = basisFromModesData(
+          *f.modes_data, f.modes,
+          [=](double s, double v) {
+            return beam ? Vec3((s - 0.5) * L, 0, 0) : Vec3((s - 0.5) * a, (v - 0.5) * c, 0);
+          },
+          options);
     } else if (beam) {
       d.basis = beamModes(beamModalInput(b, context));
     } else {

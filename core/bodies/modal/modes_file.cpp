@@ -3,6 +3,8 @@
 // respect to the lumped node masses, then laid out as mass points and nodes.
 #include "bodies/modal/modes_file.h"
 
+#include "bodies/modal/solid_craig_bampton.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -298,6 +300,10 @@ std::string describe(const spec::ModesData& d, const Candidates& c, int modes,
          "): orthonormalized in order of frequency";
   }
   s += "; unit modal mass with respect to the node masses";
+  if (d.solid) {
+    s += "; a solid mesh (no rotational dofs): a point's rotation is the least-squares rigid "
+         "rotation of the nodes of its cross-section";
+  }
   if (!d.description.empty()) s += "; " + d.description;
   return s;
 }
@@ -341,12 +347,48 @@ void layOut(const spec::ModesData& d, const MatrixXd& X, ModalBasis& basis) {
   }
 }
 
-// The nearest node to materialPoint(s, v), within the tolerance.
+// The rotation (rad per modal coordinate, 3 x nm) of the cross-section of a solid beam mesh
+// through `p`: the least-squares rigid rotation of the nodes whose x is that of p (within
+// `tolerance`), equally weighted, about their centroid, as CalculiX's *DISTRIBUTING COUPLING
+// would give: theta minimizing sum |Phi_i a - t - theta x r_i|^2, i.e.
+// sum (|r_i|^2 I - r_i r_i^T) theta = sum r_i x (Phi_i a).
+MatrixXd sectionRotation(const std::vector<ModalPoint>& nodes, const Eigen::Vector3d& p,
+                         double tolerance, const std::string& where) {
+  std::vector<const ModalPoint*> section;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& n : nodes) {
+    if (std::abs(n.u0.x() - p.x()) <= tolerance) {
+      section.push_back(&n);
+      centroid += n.u0;
+    }
+  }
+  centroid /= static_cast<double>(section.size());
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  MatrixXd B = MatrixXd::Zero(3, nodes.front().Phi.cols());
+  for (const ModalPoint* n : section) {
+    const Eigen::Vector3d r = n->u0 - centroid;
+    A += r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
+    Eigen::Matrix3d cross;
+    cross << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+    B += cross * n->Phi;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(A);
+  if (!(e.eigenvalues()(0) > 1e-6 * e.eigenvalues()(2))) {
+    fail("", "the section at " + where + " has " + std::to_string(section.size()) +
+                 " nodes on a line or fewer: its rotation is not defined (a solid mesh's "
+                 "section needs nodes spread over it)");
+  }
+  return A.ldlt().solve(B);
+}
+
+// The nearest node to materialPoint(s, v), within the tolerance; on a solid mesh with the
+// rotation of its cross-section (sectionRotation).
 struct NodeLookup {
   std::vector<ModalPoint> nodes;
   std::vector<std::string> paths;
   std::function<Eigen::Vector3d(double, double)> materialPoint;
   double tolerance = 0.0;  // m
+  bool solid = false;
 
   ModalPoint operator()(double s, double v) const {
     // (s, v) is not range-checked: beams pass any v, and a point outside the body is far
@@ -367,7 +409,9 @@ struct NodeLookup {
                    paths[best] + " at " + text(nodes[best].u0) + " m, is " + text(distance) +
                    " m away (tolerance " + text(tolerance) + " m)");
     }
-    return nodes[best];
+    ModalPoint point = nodes[best];
+    if (solid && point.Phi.cols() > 0) point.Psi = sectionRotation(nodes, point.u0, tolerance, where);
+    return point;
   }
 };
 
@@ -384,16 +428,89 @@ std::shared_ptr<const NodeLookup> lookup(const spec::ModesData& d, const ModalBa
   for (const auto& node : d.nodes) table->paths.push_back(node.path);
   table->materialPoint = std::move(f);
   table->tolerance = kNodeMatchTolerance * (hi - lo).norm();
+  table->solid = d.solid;
   return table;
 }
 
-}  // namespace
+// The size of the body: the diagonal of the nodes' bounding box (m).
+double bodySize(const spec::ModesData& d) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& node : d.nodes) {
+    const Eigen::Vector3d p(node.position[0], node.position[1], node.position[2]);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (hi - lo).norm();
+}
 
-ModalBasis basisFromModesData(const spec::ModesData& d, int modes) {
+// Craig-Bampton candidates of a solid mesh's matrices (solid_craig_bampton.h), at the
+// distinct stations of the attachments.
+Candidates fromSolidCraigBampton(const spec::ModesData& d, int modes,
+                                 const std::function<Eigen::Vector3d(double, double)>& point,
+                                 const ModesFileOptions& o) {
+  if (!point) fail("", "craig-bampton needs the body's geometry");
+  const double tolerance = kNodeMatchTolerance * bodySize(d);
+  std::vector<SolidInterface> interfaces;
+  for (std::size_t i = 0; i < o.interface_s.size(); ++i) {
+    const Eigen::Vector3d p = point(o.interface_s[i], -1);
+    const bool rotations = i >= o.interface_rotations.size() || o.interface_rotations[i];
+    bool merged = false;
+    for (auto& f : interfaces) {
+      if ((f.point - p).norm() <= tolerance) f.rotations = f.rotations || rotations, merged = true;
+    }
+    if (!merged) interfaces.push_back({p, rotations});
+  }
+  const SolidModes m = solidCraigBampton(d, interfaces, modes, tolerance);
+  Candidates c;
+  c.origin = m.how;
+  c.rigid = 6;
+  c.shapes = widen(m.shapes, 3);
+  for (Eigen::Index k = 0; k < m.frequencies_hz.size(); ++k) {
+    c.frequency_hz.push_back(m.frequencies_hz(k));
+    c.paths.push_back("craig-bampton mode " + std::to_string(k + 1));
+  }
+  return c;
+}
+
+// Kaa = X^T K X over a solid mesh's translations, then the shapes rotated within their span to
+// make it diagonal (Rayleigh-Ritz with the node masses).
+std::string solidModalStiffness(const spec::ModesData& d, MatrixXd& X, ModalBasis& basis) {
+  const spec::SparseDofMatrix& A = *d.solid_stiffness;
+  const MatrixXd Xt = narrow(X, 3);
+  MatrixXd KX = MatrixXd::Zero(Xt.rows(), Xt.cols());
+  for (std::size_t k = 0; k < A.values.size(); ++k) {
+    KX.row(A.rows[k]) += A.values[k] * Xt.row(A.columns[k]);
+    if (A.rows[k] != A.columns[k]) KX.row(A.columns[k]) += A.values[k] * Xt.row(A.rows[k]);
+  }
+  const MatrixXd Kaa = Xt.transpose() * KX;
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> ritz(0.5 * (Kaa + Kaa.transpose()));
+  X = X * ritz.eigenvectors();
+  for (Eigen::Index k = 0; k < X.cols(); ++k) {
+    if (X(largestComponent(X.col(k)), k) < 0.0) X.col(k) = -X.col(k);
+  }
+  basis.Kaa = ritz.eigenvalues().cwiseMax(0.0).asDiagonal();
+  const double file_hz = basis.frequencies_hz(0);
+  basis.frequencies_hz = ritz.eigenvalues().cwiseMax(0.0).cwiseSqrt() / kTwoPi;
+  return "; shapes and frequencies by Rayleigh-Ritz with the node masses over the span of "
+         "the kept modes (lowest " +
+         text(basis.frequencies_hz(0)) + " Hz; " + text(file_hz) + " Hz with " +
+         d.solid_mass->path + ")";
+}
+
+// The basis without `at`.
+ModalBasis buildBasis(const spec::ModesData& d, int modes,
+                      const std::function<Eigen::Vector3d(double, double)>& point,
+                      const ModesFileOptions& o) {
   if (modes < 0) fail("", "the number of modes must be >= 0, not " + std::to_string(modes));
   if (d.nodes.empty()) fail("nodes", "no nodes");
+  if (o.mode_set != "free" && o.mode_set != "craig-bampton")
+    fail("", "mode_set must be \"free\" or \"craig-bampton\", not \"" + o.mode_set + "\"");
   // Candidate modes, in increasing order of frequency.
-  Candidates c = d.hasMatrices() ? fromMatrices(d) : fromShapes(d);
+  const bool cb = o.mode_set == "craig-bampton" && d.solid;
+  Candidates c = cb ? fromSolidCraigBampton(d, modes, point, o)
+                    : d.hasMatrices() ? fromMatrices(d) : fromShapes(d);
+  if (cb) modes = static_cast<int>(c.frequency_hz.size());  // all of them are kept
   const int available = static_cast<int>(c.frequency_hz.size());
   if (available < modes) {
     fail("", "the file has " + std::to_string(available) + " elastic modes (" +
@@ -407,13 +524,18 @@ ModalBasis basisFromModesData(const spec::ModesData& d, int modes) {
   ModalBasis basis;
   basis.frequencies_hz = Eigen::Map<const VectorXd>(c.frequency_hz.data(), modes);
   std::string ritz;
-  if (d.hasMatrices()) {
+  if (cb) {
+    ritz = solidModalStiffness(d, X, basis);
+  } else if (d.hasMatrices()) {
     ritz = modalStiffness(d, X, basis);
   } else {
     basis.Kaa = (kTwoPi * basis.frequencies_hz).array().square().matrix().asDiagonal();
   }
   layOut(d, X, basis);
   basis.description = describe(d, c, modes, coupling) + ritz;
+  if (o.mode_set == "craig-bampton" && !cb)
+    basis.description += "; mode_set craig-bampton is computed for solid meshes with their "
+                         "matrices only: this file's free modes are used";
   basis.at = [](double, double) -> ModalPoint {
     throw std::logic_error(
         "modes file: at(s, v) needs the body's geometry (basisFromModesData with a "
@@ -422,9 +544,21 @@ ModalBasis basisFromModesData(const spec::ModesData& d, int modes) {
   return basis;
 }
 
+}  // namespace
+
+ModalBasis basisFromModesData(const spec::ModesData& d, int modes) {
+  return buildBasis(d, modes, nullptr, ModesFileOptions{});
+}
+
 ModalBasis basisFromModesData(const spec::ModesData& d, int modes,
                               std::function<Eigen::Vector3d(double s, double v)> materialPoint) {
-  ModalBasis basis = basisFromModesData(d, modes);
+  return basisFromModesData(d, modes, std::move(materialPoint), ModesFileOptions{});
+}
+
+ModalBasis basisFromModesData(const spec::ModesData& d, int modes,
+                              std::function<Eigen::Vector3d(double s, double v)> materialPoint,
+                              const ModesFileOptions& options) {
+  ModalBasis basis = buildBasis(d, modes, materialPoint, options);
   if (materialPoint) {
     auto table = lookup(d, basis, std::move(materialPoint));
     basis.at = [table](double s, double v) { return (*table)(s, v); };

@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "bodies/modal/modal_basis.h"
 #include "model/modes_data.h"
@@ -64,5 +66,24 @@ ModalBasis basisFromModesData(const spec::ModesData& d, int modes);
 // nodes at the same place, the first is taken.
 ModalBasis basisFromModesData(const spec::ModesData& d, int modes,
                               std::function<Eigen::Vector3d(double s, double v)> materialPoint);
+
+// Which modes a beam takes from its modes file: its formulation's mode_set and the stations of
+// its attachments.
+struct ModesFileOptions {
+  std::string mode_set = "free";  // "free" or "craig-bampton"
+  std::vector<double> interface_s;        // s in [0, 1] of each attachment
+  std::vector<bool> interface_rotations;  // per station: the attachment uses its orientation
+};
+
+// As above. With mode_set "craig-bampton" and a solid mesh that has its matrices
+// (d.solid_stiffness, d.solid_mass): the Craig-Bampton modes of solid_craig_bampton.h with
+// `modes` fixed-interface modes and rigid sections at the stations (all its elastic modes
+// kept), then orthonormalized with respect to the node masses and rotated within their span
+// to make Phi^T K Phi diagonal (Rayleigh-Ritz with the node masses). "craig-bampton" on a
+// solid mesh without matrices throws std::invalid_argument; on any other file (which gives
+// the modes or small matrices) the file's free modes are used and `description` says so.
+ModalBasis basisFromModesData(const spec::ModesData& d, int modes,
+                              std::function<Eigen::Vector3d(double s, double v)> materialPoint,
+                              const ModesFileOptions& options);
 
 }  // namespace flexmbd

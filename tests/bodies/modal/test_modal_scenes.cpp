@@ -14,6 +14,7 @@
 #include "io/model_io.h"
 #include "support/fixture.h"
 #include "support/frequencies.h"
+#include "support/seed_beam.h"
 
 namespace flexmbd {
 namespace {
@@ -25,20 +26,6 @@ std::string seedScene(const std::vector<std::pair<std::string, std::string>>& se
   return json;
 }
 
-// Mid-span deflection of a simply supported Euler-Bernoulli beam under P sin(W t) at
-// mid-span, from rest: modal superposition over the odd modes (the even ones have a node
-// there), q_n = F_n / (w_n^2 - W^2) (sin W t - W / w_n sin w_n t), F_n = 2 P sin(n pi / 2) / (rho A L).
-double simplySupportedMidspan(double t) {
-  const double P = 100, W = 20, L = 2, EI = 207e9 * 0.1 * std::pow(0.01, 3) / 12, rhoA = 7.7;
-  double w = 0;
-  for (int n = 1; n < 200; n += 2) {
-    const double wn = std::pow(n * M_PI / L, 2) * std::sqrt(EI / rhoA);
-    const double Fn = 2 * P * std::sin(n * M_PI / 2) / (rhoA * L);
-    w += std::sin(n * M_PI / 2) * Fn / (wn * wn - W * W) * (std::sin(W * t) - W / wn * std::sin(wn * t));
-  }
-  return w;
-}
-
 // Max |mid.z - analytic| over the run, relative to the analytic amplitude.
 double seedError(const std::vector<std::pair<std::string, std::string>>& sets) {
   RunResult r;
@@ -46,7 +33,7 @@ double seedError(const std::vector<std::pair<std::string, std::string>>& sets) {
   EXPECT_EQ(r.status, "ok") << r.error;
   double err = 0, peak = 0;
   for (const auto& row : rows) {
-    const double ref = simplySupportedMidspan(row[0]);
+    const double ref = test::simplySupportedMidspan(row[0]);
     err = std::max(err, std::abs(row[1] - ref));
     peak = std::max(peak, std::abs(ref));
   }
@@ -347,8 +334,8 @@ TEST(ModalScenes, ModalAndAncfPartWaysWhereMembraneStiffeningMatters) {
     err = 0;
     for (const auto& row : rows) {
       p = std::max(p, std::abs(row[1] * scale));
-      ref = std::max(ref, std::abs(simplySupportedMidspan(row[0])));
-      err = std::max(err, std::abs(row[1] * scale - simplySupportedMidspan(row[0])));
+      ref = std::max(ref, std::abs(test::simplySupportedMidspan(row[0])));
+      err = std::max(err, std::abs(row[1] * scale - test::simplySupportedMidspan(row[0])));
     }
     err /= ref;
     return p / ref;

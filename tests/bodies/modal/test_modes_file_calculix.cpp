@@ -1,0 +1,195 @@
+// core/bodies/modal/modes_file.cpp with what a real FE program writes: a steel beam meshed
+// with 20-node bricks and run by CalculiX (ccx) in the test, imported from its .frd
+// (io/frd_io.h), against Euler-Bernoulli and flexmbd's own FE beam (beam_modes.h); then the
+// seed's 6.1 scene run with the CalculiX modes. Skipped when ccx is absent, unless
+// FLEXMBD_CCX_REQUIRED is set.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "bodies/modal/beam_modes.h"
+#include "bodies/modal/modal_body.h"
+#include "bodies/modal/modes_file.h"
+#include "io/frd_io.h"
+#include "io/model_io.h"
+#include "support/calculix.h"
+#include "support/fixture.h"
+#include "support/seed_beam.h"
+
+namespace flexmbd {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925;
+
+// The modes data of a CalculiX job's .frd (and its matrices when written).
+spec::ModesData importJob(const std::string& dir, const std::string& job, double density,
+                          bool matrices) {
+  io::CalculixMatrixFiles m;
+  if (matrices) {
+    m.dof = io::readFile(dir + "/" + job + ".dof");
+    m.sti = io::readFile(dir + "/" + job + ".sti");
+    m.mas = io::readFile(dir + "/" + job + ".mas");
+    m.dof_name = job + ".dof", m.sti_name = job + ".sti", m.mas_name = job + ".mas";
+  }
+  spec::ModesData d;
+  const auto issues = io::modesDataFromFrd(io::readFile(dir + "/" + job + ".frd"), job + ".frd",
+                                           density, m, d);
+  for (const auto& i : issues) ADD_FAILURE() << i.path << ": " << i.message;
+  return d;
+}
+
+// Euler-Bernoulli free-free bending: f_n = (beta_n L)^2 / (2 pi L^2) sqrt(EI / rho A), beta_n L
+// the roots of cos x cosh x = 1.
+double eulerBernoulliFreeFree(int n, double L, double EI, double rhoA) {
+  static const double betaL[] = {4.730040745, 7.853204624, 10.99560784};
+  return std::pow(betaL[n - 1], 2) / (kTwoPi * L * L) * std::sqrt(EI / rhoA);
+}
+
+// Body-frame point of the beam at s (origin at the midpoint).
+auto beamPoint(double L) {
+  return [L](double s, double) { return Eigen::Vector3d((s - 0.5) * L, 0, 0); };
+}
+
+TEST(ModesFileCalculix, FreeFreeBeamMatchesEulerBernoulliAndTheFeBeam) {
+  FLEXMBD_REQUIRE_CCX();
+  // 1 m x 20 mm x 20 mm steel, 40 x 2 x 2 C3D20R: free-free, 16 modes (6 rigid).
+  test::CalculixBeam b;
+  const std::string dir = test::calculixDirectory("free");
+  ASSERT_TRUE(test::runCalculix(dir, "beam", b)) << "see " << dir << "/beam.log";
+  const spec::ModesData d = importJob(dir, "beam", b.density, false);
+  ASSERT_EQ(d.nodes.size(), 1221u);  // 41 x 9 corner + 40 x 9 + 41 x 12 midside nodes
+  ASSERT_TRUE(d.solid);
+  // Mass: the node masses add up to rho L b h.
+  double mass = 0;
+  for (const auto& n : d.nodes) mass += n.mass;
+  const double A = b.width * b.height, I = b.width * std::pow(b.height, 3) / 12;
+  EXPECT_NEAR(mass, b.density * b.length * A, 1e-9 * mass);
+
+  const ModalBasis solid = basisFromModesData(d, 4, beamPoint(b.length));
+  // flexmbd's FE beam of the same body: 40 Euler-Bernoulli elements with rotary inertia.
+  BeamModalInput in;
+  in.length = b.length;
+  in.rhoA = b.density * A;
+  in.rhoIy = in.rhoIz = b.density * I;
+  in.EA = b.E * A;
+  in.EIy = in.EIz = b.E * I;
+  in.GJ = b.E / (2 * (1 + b.nu)) * 0.1406 * std::pow(b.width, 4);
+  in.fe_elements = 40;
+  in.modes = 4;
+  const ModalBasis beam = beamModes(in);
+  // Modes 1-2 and 3-4: the first two bending pairs (y and z, equal on a square section).
+  // Tolerance 1 %: the solid includes shear deformation and rotary inertia, which lower the
+  // frequencies by about (n pi r / L)^2 relative (r = h / sqrt 12; 0.1 % and 0.4 % here), and
+  // C3D20R at 40 x 2 x 2 is converged to better than that.
+  for (int k = 0; k < 4; ++k) {
+    const double eb = eulerBernoulliFreeFree(k / 2 + 1, b.length, b.E * I, b.density * A);
+    std::printf("mode %d: CalculiX %.3f Hz, Euler-Bernoulli %.3f Hz, flexmbd FE beam %.3f Hz\n",
+                k + 1, solid.frequencies_hz(k), eb, beam.frequencies_hz(k));
+    EXPECT_NEAR(solid.frequencies_hz(k), eb, 0.01 * eb) << k;
+    EXPECT_NEAR(solid.frequencies_hz(k), beam.frequencies_hz(k), 0.01 * eb) << k;
+  }
+  // The end section's rotation: on the FE beam the first y-bending mode turns the end by
+  // Psi_z = r Phi_y (v' = r v at s = 1). The solid's first pair mixes y and z bending; each
+  // of its modes must turn the end the same way: Psi_z = r Phi_y and Psi_y = -r Phi_z (w' = r w,
+  // theta_y = -w'). Tolerance 2 %: shear adds to the solid's end rotation.
+  const ModalPoint fe_end = beam.at(1.0, -1);
+  int y_mode = std::abs(fe_end.Phi(1, 0)) > std::abs(fe_end.Phi(2, 0)) ? 0 : 1;
+  const double r = fe_end.Psi(2, y_mode) / fe_end.Phi(1, y_mode);
+  const ModalPoint end = solid.at(1.0, -1);
+  for (int k = 0; k < 2; ++k) {
+    const double scale = end.Phi.col(k).norm() * std::abs(r);
+    EXPECT_NEAR(end.Psi(2, k), r * end.Phi(1, k), 0.02 * scale) << k;
+    EXPECT_NEAR(end.Psi(1, k), -r * end.Phi(2, k), 0.02 * scale) << k;
+    EXPECT_NEAR(end.Psi(0, k), 0.0, 1e-3 * scale) << k;  // no torsion in bending
+  }
+}
+
+// The seed's 6.1 beam (models/seed-modal-beam.json: 2 m x 0.1 m x 0.01 m, E = 207 GPa,
+// 7700 kg/m^3) as C3D20R bricks, 40 x 2 x 1: nodes on the axis at both ends and at mid-span
+// (where the joints, the load and the sensor are).
+test::CalculixBeam seedBeam() {
+  test::CalculixBeam b;
+  b.length = 2.0;
+  b.width = 0.1;
+  b.height = 0.01;
+  b.nx = 40, b.ny = 2, b.nz = 1;
+  b.E = 207e9, b.nu = 0.3, b.density = 7700;
+  return b;
+}
+
+// Rows (t, mid.z, ...) of the seed's run with the overrides `sets`.
+std::vector<std::vector<double>> seedRun(const std::vector<std::pair<std::string, std::string>>& sets) {
+  std::string json = test::readModel("seed-modal-beam.json");
+  EXPECT_TRUE(io::applyOverrides(json, sets).empty());
+  RunResult r;
+  auto rows = test::runRows(json, r);
+  EXPECT_EQ(r.status, "ok") << r.error;
+  return rows;
+}
+
+TEST(ModesFileCalculix, SeedBeamRunsWithCalculixFreeModes) {
+  FLEXMBD_REQUIRE_CCX();
+  const std::string dir = test::calculixDirectory("seed");
+  ASSERT_TRUE(test::runCalculix(dir, "seed", seedBeam())) << "see " << dir << "/seed.log";
+  // 10 free-free modes either way: flexmbd's FE beam, and CalculiX's solid.
+  const auto builtin = seedRun({{"bodies.beam.formulation.mode_set", "\"free\""},
+                                    {"bodies.beam.formulation.modes", "10"}});
+  const auto calculix = seedRun({{"bodies.beam.formulation.mode_set", "\"free\""},
+                                     {"bodies.beam.formulation.modes", "10"},
+                                     {"bodies.beam.formulation.modes_file",
+                                      "\"" + dir + "/seed.frd\""}});
+  ASSERT_EQ(calculix.size(), builtin.size());
+  // Reference: the simply supported Euler-Bernoulli beam by modal superposition (seed 6.1);
+  // the built-in free set is within 0.4 % of it (test_modal_scenes.cpp).
+  double peak = 0, vs_builtin = 0, vs_analytic = 0;
+  for (std::size_t i = 0; i < builtin.size(); ++i) {
+    const double ref = test::simplySupportedMidspan(calculix[i][0]);
+    peak = std::max(peak, std::abs(ref));
+    vs_builtin = std::max(vs_builtin, std::abs(calculix[i][1] - builtin[i][1]));
+    vs_analytic = std::max(vs_analytic, std::abs(calculix[i][1] - ref));
+  }
+  std::printf("seed 6.1, mid-span z: CalculiX modes vs built-in %.3g, vs analytic %.3g of the "
+              "peak %.4g m\n", vs_builtin / peak, vs_analytic / peak, peak);
+  EXPECT_LT(vs_builtin, 0.02 * peak);
+  EXPECT_LT(vs_analytic, 0.02 * peak);
+}
+
+TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
+  FLEXMBD_REQUIRE_CCX();
+  const std::string dir = test::calculixDirectory("seed-cb");
+  test::CalculixBeam b = seedBeam();
+  b.matrices = true;
+  ASSERT_TRUE(test::runCalculix(dir, "seed", b)) << "see " << dir << "/seed.log";
+  // The model's own set: craig-bampton, 4 fixed-interface modes, at the two pins and the load.
+  const std::vector<std::pair<std::string, std::string>> cb = {
+      {"bodies.beam.formulation.modes_file", "\"" + dir + "/seed.frd\""}};
+  std::string json = test::readModel("seed-modal-beam.json");
+  ASSERT_TRUE(io::applyOverrides(json, cb).empty());
+  auto sim = test::build(json);
+  // Coordinates as the built-in set: 4 + 3 translations at each of the 3 points + 1 rotation
+  // (the spin about the axis) - 6 rigid = 8 modes.
+  const auto* body = dynamic_cast<const ModalBody*>(sim->compiledModel().bodies[1].get());
+  ASSERT_NE(body, nullptr);
+  EXPECT_EQ(body->modes(), 8);
+  EXPECT_NE(body->basis().description.find("Craig-Bampton modes of seed.sti"), std::string::npos)
+      << body->basis().description;
+  const auto builtin = seedRun({});
+  const auto calculix = seedRun(cb);
+  ASSERT_EQ(calculix.size(), builtin.size());
+  double peak = 0, vs_builtin = 0, vs_analytic = 0;
+  for (std::size_t i = 0; i < builtin.size(); ++i) {
+    const double ref = test::simplySupportedMidspan(calculix[i][0]);
+    peak = std::max(peak, std::abs(ref));
+    vs_builtin = std::max(vs_builtin, std::abs(calculix[i][1] - builtin[i][1]));
+    vs_analytic = std::max(vs_analytic, std::abs(calculix[i][1] - ref));
+  }
+  std::printf("seed 6.1 craig-bampton, mid-span z: CalculiX vs built-in %.3g, vs analytic %.3g "
+              "of the peak %.4g m\n", vs_builtin / peak, vs_analytic / peak, peak);
+  EXPECT_LT(vs_builtin, 0.02 * peak);
+  EXPECT_LT(vs_analytic, 0.02 * peak);
+}
+
+}  // namespace
+}  // namespace flexmbd
