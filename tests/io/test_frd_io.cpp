@@ -86,7 +86,7 @@ TEST(FrdIo, BadInputIsReportedWithItsLine) {
   EXPECT_TRUE(hasIssue(parseFrd(bad, mesh), "line 20", "no displacement at node 9"));
   // Binary records; no nodes; no modes.
   bad = t;
-  bad.replace(bad.find("   1\n -1         1-"), 4, "   2");
+  bad.replace(bad.find("1\n -1         1 "), 1, "2");
   EXPECT_TRUE(hasIssue(parseFrd(bad, mesh), "line 3", "binary"));
   EXPECT_TRUE(hasIssue(parseFrd("hello\n", mesh), "", "no node block"));
   EXPECT_TRUE(hasIssue(parseFrd(t.substr(0, t.find("    1PSTEP")), mesh), "", "no mode shapes"));
@@ -134,8 +134,8 @@ TEST(FrdIo, He20MassesKeepTheTotalAndTheCentreOfMass) {
   // Symmetry: the corners get equal shares, and so do the midside nodes.
   for (int k = 1; k < 8; ++k) EXPECT_NEAR(m[k], m[0], 1e-9);
   EXPECT_NE(m[0], m[8]);
-  // Turned inside out (two corners swapped): an issue, not a negative mass.
-  std::swap(mesh.elements[0].nodes[0], mesh.elements[0].nodes[4]);
+  // Turned inside out (mirrored in z, the node order kept): an issue, not a negative mass.
+  for (auto& p : mesh.positions) p[2] = -p[2];
   EXPECT_TRUE(hasIssue(lumpedNodeMasses(mesh, 1000, m), "line 0", "inside out"));
 }
 

@@ -48,73 +48,128 @@ SpMat full(const spec::SparseDofMatrix& A) {
   return S;
 }
 
-// u = S x: x = the translations of the nodes outside every section (first `free` entries, in
-// node order), then (t, theta) of every section.
-struct RigidSections {
+// u = S x, a change of coordinates (no constraint, S is square and invertible): x = the node
+// translations but 3 per section, in node order, then the rotation theta of every section
+// (its least-squares rigid rotation, the 3 dofs it replaces follow from it and the others).
+struct SectionCoordinates {
   SpMat S;
-  int free = 0;
+  std::vector<int> translation;    // per section: the column of its node's ux (uy, uz follow)
+  std::vector<int> rotation;       // per section: the column of theta_x (y, z follow)
   std::vector<int> section_nodes;  // per section, its node count
 };
 
-// The nodes of each section, checked: at least 3 not on a line, no node in two sections.
+// The nodes of each section (those whose x is the point's), checked: at least 3 not on a
+// line, no node in two sections; `node` gets the node at the point.
 std::vector<std::vector<int>> sectionNodes(const spec::ModesData& d,
                                            const std::vector<SolidInterface>& interfaces,
-                                           double tolerance) {
+                                           double tolerance, std::vector<int>& node) {
   std::vector<std::vector<int>> sections(interfaces.size());
   std::vector<int> owner(d.nodes.size(), -1);
   for (std::size_t s = 0; s < interfaces.size(); ++s) {
     const Eigen::Vector3d& p = interfaces[s].point;
+    const std::string where = "the section at x = " + std::to_string(p.x()) + " m";
     Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+    node.push_back(-1);
     for (std::size_t i = 0; i < d.nodes.size(); ++i) {
       const Eigen::Vector3d r = positionOf(d.nodes[i]) - p;
       if (std::abs(r.x()) > tolerance) continue;
-      if (owner[i] >= 0 && owner[i] != static_cast<int>(s))
-        fail("the sections at x = " + std::to_string(p.x()) + " m and another share " + d.nodes[i].path);
+      if (owner[i] >= 0) fail(where + " and another share " + d.nodes[i].path);
       owner[i] = static_cast<int>(s);
       sections[s].push_back(static_cast<int>(i));
       spread += r * r.transpose();
+      if (r.norm() <= tolerance) node.back() = static_cast<int>(i);
     }
+    if (node.back() < 0) fail(where + " has no node at the attachment point on the axis");
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(spread);
     if (sections[s].size() < 3 || !(e.eigenvalues()(1) > 1e-6 * e.eigenvalues()(2)))
-      fail("the section at x = " + std::to_string(p.x()) + " m has " +
-           std::to_string(sections[s].size()) + " nodes, fewer than 3 not on a line");
+      fail(where + " has " + std::to_string(sections[s].size()) +
+           " nodes, fewer than 3 not on a line");
   }
   return sections;
 }
 
-RigidSections rigidSections(const spec::ModesData& d, const std::vector<SolidInterface>& interfaces,
-                            double tolerance) {
-  const auto sections = sectionNodes(d, interfaces, tolerance);
-  std::vector<int> column(d.nodes.size(), -1);  // first x column of a free node
-  RigidSections r;
-  std::vector<char> in_section(d.nodes.size(), 0);
-  for (const auto& s : sections)
-    for (int i : s) in_section[i] = 1;
-  for (std::size_t i = 0; i < d.nodes.size(); ++i)
-    if (!in_section[i]) column[i] = r.free, r.free += 3;
+// theta = B u_section: the least-squares rigid rotation of the section's nodes about their
+// centroid (modes_file.cpp's sectionRotation), 3 x 3 n.
+MatrixXd rotationOperator(const spec::ModesData& d, const std::vector<int>& nodes) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : nodes) c += positionOf(d.nodes[i]);
+  c /= static_cast<double>(nodes.size());
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  MatrixXd B(3, 3 * nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const Eigen::Vector3d r = positionOf(d.nodes[nodes[k]]) - c;
+    A += r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
+    Eigen::Matrix3d cross;
+    cross << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+    B.middleCols<3>(3 * k) = cross;
+  }
+  return A.inverse() * B;
+}
+
+// One section's 3 dofs replaced by theta: those of the other nodes (not the one at the point,
+// whose translations stay) on which theta depends most independently (pivoted QR).
+std::vector<int> replacedDofs(const MatrixXd& B, const std::vector<int>& nodes, int node) {
+  std::vector<int> candidates;  // columns of B
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    if (nodes[k] != node)
+      for (int j = 0; j < 3; ++j) candidates.push_back(3 * static_cast<int>(k) + j);
+  MatrixXd Bc(3, candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k) Bc.col(k) = B.col(candidates[k]);
+  const Eigen::ColPivHouseholderQR<MatrixXd> qr(Bc);
+  std::vector<int> replaced;
+  for (int j = 0; j < 3; ++j) replaced.push_back(candidates[qr.colsPermutation().indices()(j)]);
+  return replaced;
+}
+
+SectionCoordinates sectionCoordinates(const spec::ModesData& d,
+                                      const std::vector<SolidInterface>& interfaces,
+                                      double tolerance) {
+  std::vector<int> node;
+  const auto sections = sectionNodes(d, interfaces, tolerance, node);
+  const int n = 3 * static_cast<int>(d.nodes.size()), ns = static_cast<int>(sections.size());
+  // Per section: theta = B u_s; the replaced dofs D (global), and u_D = C_D^-1 (theta - B_I u_I).
+  std::vector<MatrixXd> B(ns);
+  std::vector<std::vector<int>> replaced(ns);
+  std::vector<int> column(n, 0);
+  for (int s = 0; s < ns; ++s) {
+    B[s] = rotationOperator(d, sections[s]);
+    for (int k : replacedDofs(B[s], sections[s], node[s]))
+      replaced[s].push_back(k), column[3 * sections[s][k / 3] + k % 3] = -1;
+  }
+  int next = 0;
+  for (int& c : column) c = c < 0 ? -1 : next++;
+  SectionCoordinates r;
   std::vector<Triplet> t;
-  for (std::size_t i = 0; i < d.nodes.size(); ++i)
-    for (int k = 0; k < 3 && column[i] >= 0; ++k) t.emplace_back(3 * i + k, column[i] + k, 1.0);
-  for (std::size_t s = 0; s < sections.size(); ++s) {
-    const int c = r.free + 6 * static_cast<int>(s);  // t_x, t_y, t_z, theta_x, theta_y, theta_z
-    for (int i : sections[s]) {
-      const Eigen::Vector3d q = positionOf(d.nodes[i]) - interfaces[s].point;
-      const int u = 3 * i;
-      // u = t + theta x q.
-      t.insert(t.end(), {{u, c, 1.0}, {u, c + 4, q.z()}, {u, c + 5, -q.y()},
-                         {u + 1, c + 1, 1.0}, {u + 1, c + 5, q.x()}, {u + 1, c + 3, -q.z()},
-                         {u + 2, c + 2, 1.0}, {u + 2, c + 3, q.y()}, {u + 2, c + 4, -q.x()}});
+  for (int dof = 0; dof < n; ++dof)
+    if (column[dof] >= 0) t.emplace_back(dof, column[dof], 1.0);
+  for (int s = 0; s < ns; ++s) {
+    const int theta = next + 3 * s;
+    MatrixXd CD(3, 3);
+    for (int j = 0; j < 3; ++j) CD.col(j) = B[s].col(replaced[s][j]);
+    const Eigen::FullPivLU<MatrixXd> lu(CD);
+    if (!lu.isInvertible()) fail("a section's rotation does not depend on its nodes' motion");
+    const MatrixXd inv = lu.inverse(), coupling = inv * B[s];
+    for (int j = 0; j < 3; ++j) {
+      const int row = 3 * sections[s][replaced[s][j] / 3] + replaced[s][j] % 3;
+      for (int k = 0; k < 3; ++k) t.emplace_back(row, theta + k, inv(j, k));
+      for (int k = 0; k < coupling.cols(); ++k) {
+        const int dof = 3 * sections[s][k / 3] + k % 3;
+        if (column[dof] >= 0 && coupling(j, k) != 0.0) t.emplace_back(row, column[dof], -coupling(j, k));
+      }
     }
+    r.translation.push_back(column[3 * node[s]]);
+    r.rotation.push_back(theta);
     r.section_nodes.push_back(static_cast<int>(sections[s].size()));
   }
-  r.S.resize(3 * static_cast<Eigen::Index>(d.nodes.size()), r.free + 6 * static_cast<int>(sections.size()));
+  r.S.resize(n, n);
   r.S.setFromTriplets(t.begin(), t.end());
   return r;
 }
 
-// The interface dofs among x (craig_bampton.h on the sections' 6 dofs, whose rigid-body
-// modes are those of the points).
-std::vector<char> interfaceOf(const RigidSections& r, const std::vector<SolidInterface>& interfaces) {
+// The interface dofs among x (craig_bampton.h on the stations' 6 dofs: the node's
+// translations and the section's rotation, whose rigid-body modes are those of the points).
+std::vector<char> interfaceOf(const SectionCoordinates& r,
+                              const std::vector<SolidInterface>& interfaces) {
   const int ns = static_cast<int>(interfaces.size());
   MatrixXd R = MatrixXd::Zero(6 * ns, 6);
   std::vector<int> nodes;
@@ -128,7 +183,10 @@ std::vector<char> interfaceOf(const RigidSections& r, const std::vector<SolidInt
     rotations.push_back(interfaces[s].rotations ? 1 : 0);
   }
   std::vector<char> boundary(r.S.cols(), 0);
-  for (int dof : interfaceDofs(nodes, rotations, R)) boundary[r.free + dof] = 1;
+  for (int dof : interfaceDofs(nodes, rotations, R)) {
+    const int s = dof / 6, k = dof % 6;
+    boundary[k < 3 ? r.translation[s] + k : r.rotation[s] + k - 3] = 1;
+  }
   return boundary;
 }
 
@@ -156,8 +214,8 @@ SolidModes solidCraigBampton(const spec::ModesData& d, const std::vector<SolidIn
     fail("needs the mesh's stiffness and mass matrices (for CalculiX: a step "
          "*FREQUENCY, SOLVER=MATRIXSTORAGE writes job.sti, job.mas and job.dof beside the .frd)");
   if (interfaces.empty()) fail("no interface stations");
-  // Rigid sections: K and M over x.
-  const RigidSections r = rigidSections(d, interfaces, tolerance);
+  // Section coordinates: K and M over x.
+  const SectionCoordinates r = sectionCoordinates(d, interfaces, tolerance);
   const SpMat K = SpMat(r.S.transpose() * full(*d.solid_stiffness) * r.S);
   const SpMat M = SpMat(r.S.transpose() * full(*d.solid_mass) * r.S);
   // Interior and interface dofs of x.
@@ -194,10 +252,12 @@ SolidModes solidCraigBampton(const spec::ModesData& d, const std::vector<SolidIn
   out.shapes = r.S * (T * e.vectors.rightCols(total - 6));
   std::ostringstream how;
   how << "Craig-Bampton modes of " << d.solid_stiffness->path << " and " << d.solid_mass->path
-      << " (" << interfaces.size() << " rigid interface sections at x =";
+      << " (interface at the nodes on the axis at x =";
   for (std::size_t s = 0; s < interfaces.size(); ++s)
-    how << (s ? ", " : " ") << interfaces[s].point.x() << " m (" << r.section_nodes[s] << " nodes)";
-  how << ": " << nfi << " fixed-interface + " << nb
+    how << (s ? ", " : " ") << interfaces[s].point.x();
+  how << " m, with the least-squares rotations of their sections of ";
+  for (std::size_t s = 0; s < interfaces.size(); ++s) how << (s ? ", " : "") << r.section_nodes[s];
+  how << " nodes: " << nfi << " fixed-interface + " << nb
       << " constraint modes, orthonormalized, rigid-body modes dropped)";
   out.how = how.str();
   return out;

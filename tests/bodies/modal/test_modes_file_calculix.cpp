@@ -16,6 +16,7 @@
 #include "io/model_io.h"
 #include "support/calculix.h"
 #include "support/fixture.h"
+#include "support/frequencies.h"
 #include "support/seed_beam.h"
 
 namespace flexmbd {
@@ -119,6 +120,16 @@ test::CalculixBeam seedBeam() {
   return b;
 }
 
+// The lowest natural frequency (Hz) of the seed's scene with the overrides `sets`, linearized
+// (the pinned-pinned beam's first bending mode).
+double seedFirstFrequency(const std::vector<std::pair<std::string, std::string>>& sets) {
+  std::string json = test::readModel("seed-modal-beam.json");
+  EXPECT_TRUE(io::applyOverrides(json, sets).empty());
+  auto sim = test::build(json);
+  const std::vector<double> w = test::naturalFrequencies(sim->system());
+  return w.empty() ? 0.0 : w[0] / kTwoPi;
+}
+
 // Rows (t, mid.z, ...) of the seed's run with the overrides `sets`.
 std::vector<std::vector<double>> seedRun(const std::vector<std::pair<std::string, std::string>>& sets) {
   std::string json = test::readModel("seed-modal-beam.json");
@@ -141,6 +152,12 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCalculixFreeModes) {
                                      {"bodies.beam.formulation.modes_file",
                                       "\"" + dir + "/seed.frd\""}});
   ASSERT_EQ(calculix.size(), builtin.size());
+  std::printf("first pinned-pinned frequency: built-in %.5f Hz, CalculiX %.5f Hz\n",
+              seedFirstFrequency({{"bodies.beam.formulation.mode_set", "\"free\""},
+                                  {"bodies.beam.formulation.modes", "10"}}),
+              seedFirstFrequency({{"bodies.beam.formulation.mode_set", "\"free\""},
+                                  {"bodies.beam.formulation.modes", "10"},
+                                  {"bodies.beam.formulation.modes_file", "\"" + dir + "/seed.frd\""}}));
   // Reference: the simply supported Euler-Bernoulli beam by modal superposition (seed 6.1);
   // the built-in free set is within 0.4 % of it (test_modal_scenes.cpp).
   double peak = 0, vs_builtin = 0, vs_analytic = 0;
@@ -177,6 +194,8 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
       << body->basis().description;
   const auto builtin = seedRun({});
   const auto calculix = seedRun(cb);
+  std::printf("first pinned-pinned frequency: built-in %.5f Hz, CalculiX %.5f Hz\n",
+              seedFirstFrequency({}), seedFirstFrequency(cb));
   ASSERT_EQ(calculix.size(), builtin.size());
   double peak = 0, vs_builtin = 0, vs_analytic = 0;
   for (std::size_t i = 0; i < builtin.size(); ++i) {
