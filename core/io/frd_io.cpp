@@ -439,6 +439,7 @@ std::vector<spec::Issue> modesDataFromFrd(const std::string& frd_text, const std
   }
   addModes(mesh, used, out);
   out.solid = true;
+  out.mass_normalized = true;  // ccx writes eigenmodes of unit modal mass
   out.description = "CalculiX " + file + ": " + std::to_string(mesh.elements.size()) +
                     " elements, " + std::to_string(mesh.modes.size()) + " modes in the file; " +
                     mass_origin;

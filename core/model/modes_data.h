@@ -76,6 +76,11 @@ struct ModesData {
   // The nodes have no rotational dofs (a solid mesh, e.g. CalculiX's .frd): the rotation at a
   // point of a beam is the least-squares rigid rotation of the nodes of its cross-section.
   bool solid = false;
+  // The shapes of `modes` have unit modal mass with respect to the other program's own
+  // (consistent) mass matrix, so that Phi^T K Phi = diag(omega^2) (CalculiX's eigenmodes): the
+  // body's modal stiffness is then that of the shapes after they are orthonormalized with
+  // respect to the node masses.
+  bool mass_normalized = false;
   // A solid mesh's stiffness (N/m) and consistent mass (kg) matrices over the node
   // translations, when the other program wrote them: Craig-Bampton modes are computed from
   // them (`modes` still holds the other program's free modes).

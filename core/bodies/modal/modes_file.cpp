@@ -473,17 +473,12 @@ Candidates fromSolidCraigBampton(const spec::ModesData& d, int modes,
   return c;
 }
 
-// Kaa = X^T K X over a solid mesh's translations, then the shapes rotated within their span to
-// make it diagonal (Rayleigh-Ritz with the node masses).
-std::string solidModalStiffness(const spec::ModesData& d, MatrixXd& X, ModalBasis& basis) {
-  const spec::SparseDofMatrix& A = *d.solid_stiffness;
-  const MatrixXd Xt = narrow(X, 3);
-  MatrixXd KX = MatrixXd::Zero(Xt.rows(), Xt.cols());
-  for (std::size_t k = 0; k < A.values.size(); ++k) {
-    KX.row(A.rows[k]) += A.values[k] * Xt.row(A.columns[k]);
-    if (A.rows[k] != A.columns[k]) KX.row(A.columns[k]) += A.values[k] * Xt.row(A.rows[k]);
-  }
-  const MatrixXd Kaa = Xt.transpose() * KX;
+// Rotates the shapes X within their span so that Kaa becomes diagonal (Rayleigh-Ritz with
+// the node masses, X having unit modal mass with respect to them); sets Kaa and
+// frequencies_hz and returns what the description adds (`mass` names the other program's
+// mass the previous frequencies were for).
+std::string ritzRotate(const MatrixXd& Kaa, const std::string& mass, MatrixXd& X,
+                       ModalBasis& basis) {
   const Eigen::SelfAdjointEigenSolver<MatrixXd> ritz(0.5 * (Kaa + Kaa.transpose()));
   X = X * ritz.eigenvectors();
   for (Eigen::Index k = 0; k < X.cols(); ++k) {
@@ -494,8 +489,29 @@ std::string solidModalStiffness(const spec::ModesData& d, MatrixXd& X, ModalBasi
   basis.frequencies_hz = ritz.eigenvalues().cwiseMax(0.0).cwiseSqrt() / kTwoPi;
   return "; shapes and frequencies by Rayleigh-Ritz with the node masses over the span of "
          "the kept modes (lowest " +
-         text(basis.frequencies_hz(0)) + " Hz; " + text(file_hz) + " Hz with " +
-         d.solid_mass->path + ")";
+         text(basis.frequencies_hz(0)) + " Hz; " + text(file_hz) + " Hz with " + mass + ")";
+}
+
+// Kaa = X^T K X over a solid mesh's translations, then Rayleigh-Ritz.
+std::string solidModalStiffness(const spec::ModesData& d, MatrixXd& X, ModalBasis& basis) {
+  const spec::SparseDofMatrix& A = *d.solid_stiffness;
+  const MatrixXd Xt = narrow(X, 3);
+  MatrixXd KX = MatrixXd::Zero(Xt.rows(), Xt.cols());
+  for (std::size_t k = 0; k < A.values.size(); ++k) {
+    KX.row(A.rows[k]) += A.values[k] * Xt.row(A.columns[k]);
+    if (A.rows[k] != A.columns[k]) KX.row(A.columns[k]) += A.values[k] * Xt.row(A.rows[k]);
+  }
+  return ritzRotate(Xt.transpose() * KX, d.solid_mass->path, X, basis);
+}
+
+// Shapes of unit modal mass for the other program's mass (Phi^T K Phi = diag(w^2)), X = Phi G
+// after orthonormalization: Kaa = G^T diag(w^2) G, then Rayleigh-Ritz.
+std::string normalizedModalStiffness(const spec::ModesData& d, const MatrixXd& Phi,
+                                     MatrixXd& X, ModalBasis& basis) {
+  const MatrixXd MPhi = lumpedTimes(d, Phi);
+  const MatrixXd G = (Phi.transpose() * MPhi).ldlt().solve(MPhi.transpose() * X);
+  const VectorXd w2 = (kTwoPi * basis.frequencies_hz).array().square();
+  return ritzRotate(G.transpose() * w2.asDiagonal() * G, "the file's mass matrix", X, basis);
 }
 
 // The basis without `at`.
@@ -524,8 +540,10 @@ ModalBasis buildBasis(const spec::ModesData& d, int modes,
   ModalBasis basis;
   basis.frequencies_hz = Eigen::Map<const VectorXd>(c.frequency_hz.data(), modes);
   std::string ritz;
-  if (cb) {
+  if (cb || (d.solid_stiffness && modes > 0)) {
     ritz = solidModalStiffness(d, X, basis);
+  } else if (d.mass_normalized && modes > 0) {
+    ritz = normalizedModalStiffness(d, c.shapes.leftCols(modes), X, basis);
   } else if (d.hasMatrices()) {
     ritz = modalStiffness(d, X, basis);
   } else {

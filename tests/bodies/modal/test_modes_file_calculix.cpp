@@ -80,16 +80,25 @@ TEST(ModesFileCalculix, FreeFreeBeamMatchesEulerBernoulliAndTheFeBeam) {
   in.fe_elements = 40;
   in.modes = 4;
   const ModalBasis beam = beamModes(in);
+  // ccx's own frequencies (consistent mass): the 7th to 10th modes of the .frd (6 rigid first).
+  std::vector<double> file_hz;
+  for (const auto& m : d.modes)
+    if (m.frequency_hz > 1.0) file_hz.push_back(m.frequency_hz);
+  ASSERT_GE(file_hz.size(), 4u);
   // Modes 1-2 and 3-4: the first two bending pairs (y and z, equal on a square section).
   // Tolerance 1 %: the solid includes shear deformation and rotary inertia, which lower the
   // frequencies by about (n pi r / L)^2 relative (r = h / sqrt 12; 0.1 % and 0.4 % here), and
-  // C3D20R at 40 x 2 x 2 is converged to better than that.
+  // C3D20R at 40 x 2 x 2 is converged to better than that. The body's frequencies are those of
+  // the shapes with its lumped (HRZ) node masses (Rayleigh-Ritz), 0.15 % to 0.25 % below ccx's
+  // with its consistent mass: also within 1 %.
   for (int k = 0; k < 4; ++k) {
     const double eb = eulerBernoulliFreeFree(k / 2 + 1, b.length, b.E * I, b.density * A);
-    std::printf("mode %d: CalculiX %.3f Hz, Euler-Bernoulli %.3f Hz, flexmbd FE beam %.3f Hz\n",
-                k + 1, solid.frequencies_hz(k), eb, beam.frequencies_hz(k));
-    EXPECT_NEAR(solid.frequencies_hz(k), eb, 0.01 * eb) << k;
-    EXPECT_NEAR(solid.frequencies_hz(k), beam.frequencies_hz(k), 0.01 * eb) << k;
+    std::printf("mode %d: CalculiX %.3f Hz (the body, node masses: %.3f Hz), Euler-Bernoulli "
+                "%.3f Hz, flexmbd FE beam %.3f Hz\n",
+                k + 1, file_hz[k], solid.frequencies_hz(k), eb, beam.frequencies_hz(k));
+    EXPECT_NEAR(file_hz[k], eb, 0.01 * eb) << k;
+    EXPECT_NEAR(file_hz[k], beam.frequencies_hz(k), 0.01 * eb) << k;
+    EXPECT_NEAR(solid.frequencies_hz(k), file_hz[k], 0.01 * eb) << k;
   }
   // The end section's rotation: on the FE beam the first y-bending mode turns the end by
   // Psi_z = r Phi_y (v' = r v at s = 1). The solid's first pair mixes y and z bending; each
@@ -119,6 +128,10 @@ test::CalculixBeam seedBeam() {
   b.E = 207e9, b.nu = 0.3, b.density = 7700;
   return b;
 }
+
+// Euler-Bernoulli, simply supported: (pi / L)^2 sqrt(EI / rho A) / (2 pi), Hz.
+const double kSeedFirstHz =
+    std::pow(M_PI / 2, 2) * std::sqrt(207e9 * 0.1 * std::pow(0.01, 3) / 12 / 7.7) / kTwoPi;
 
 // The lowest natural frequency (Hz) of the seed's scene with the overrides `sets`, linearized
 // (the pinned-pinned beam's first bending mode).
@@ -152,14 +165,23 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCalculixFreeModes) {
                                      {"bodies.beam.formulation.modes_file",
                                       "\"" + dir + "/seed.frd\""}});
   ASSERT_EQ(calculix.size(), builtin.size());
-  std::printf("first pinned-pinned frequency: built-in %.5f Hz, CalculiX %.5f Hz\n",
-              seedFirstFrequency({{"bodies.beam.formulation.mode_set", "\"free\""},
-                                  {"bodies.beam.formulation.modes", "10"}}),
-              seedFirstFrequency({{"bodies.beam.formulation.mode_set", "\"free\""},
-                                  {"bodies.beam.formulation.modes", "10"},
-                                  {"bodies.beam.formulation.modes_file", "\"" + dir + "/seed.frd\""}}));
+  // First pinned-pinned frequency against Euler-Bernoulli, (pi / L)^2 sqrt(EI / rho A) / 2 pi
+  // = 5.879 Hz; ccx's own solid pinned at the same nodes gives 5.8778 Hz (measured). 0.1 %.
+  const double f_builtin = seedFirstFrequency({{"bodies.beam.formulation.mode_set", "\"free\""},
+                                               {"bodies.beam.formulation.modes", "10"}});
+  const double f_calculix =
+      seedFirstFrequency({{"bodies.beam.formulation.mode_set", "\"free\""},
+                          {"bodies.beam.formulation.modes", "10"},
+                          {"bodies.beam.formulation.modes_file", "\"" + dir + "/seed.frd\""}});
+  std::printf("first pinned-pinned frequency: built-in %.5f Hz, CalculiX %.5f Hz\n", f_builtin,
+              f_calculix);
+  EXPECT_NEAR(f_calculix, kSeedFirstHz, 1e-3 * kSeedFirstHz);
   // Reference: the simply supported Euler-Bernoulli beam by modal superposition (seed 6.1);
-  // the built-in free set is within 0.4 % of it (test_modal_scenes.cpp).
+  // the built-in free set is within 0.4 % of it (test_modal_scenes.cpp). The history is
+  // sensitive to the first pinned-pinned frequency (the free vibration from rest runs for 6
+  // periods: 0.1 % of frequency is about 1 % of the peak), which the solid with its node
+  // masses and the FE beam give within 0.01 % of each other here. Measured: 0.11 % of the peak
+  // from the built-in run, 0.42 % from the analytic one; tolerances 0.5 % and 1 %.
   double peak = 0, vs_builtin = 0, vs_analytic = 0;
   for (std::size_t i = 0; i < builtin.size(); ++i) {
     const double ref = test::simplySupportedMidspan(calculix[i][0]);
@@ -169,8 +191,8 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCalculixFreeModes) {
   }
   std::printf("seed 6.1, mid-span z: CalculiX modes vs built-in %.3g, vs analytic %.3g of the "
               "peak %.4g m\n", vs_builtin / peak, vs_analytic / peak, peak);
-  EXPECT_LT(vs_builtin, 0.02 * peak);
-  EXPECT_LT(vs_analytic, 0.02 * peak);
+  EXPECT_LT(vs_builtin, 0.005 * peak);
+  EXPECT_LT(vs_analytic, 0.01 * peak);
 }
 
 TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
@@ -194,8 +216,10 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
       << body->basis().description;
   const auto builtin = seedRun({});
   const auto calculix = seedRun(cb);
+  const double f_calculix = seedFirstFrequency(cb);
   std::printf("first pinned-pinned frequency: built-in %.5f Hz, CalculiX %.5f Hz\n",
-              seedFirstFrequency({}), seedFirstFrequency(cb));
+              seedFirstFrequency({}), f_calculix);
+  EXPECT_NEAR(f_calculix, kSeedFirstHz, 1e-3 * kSeedFirstHz);
   ASSERT_EQ(calculix.size(), builtin.size());
   double peak = 0, vs_builtin = 0, vs_analytic = 0;
   for (std::size_t i = 0; i < builtin.size(); ++i) {
@@ -206,8 +230,10 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
   }
   std::printf("seed 6.1 craig-bampton, mid-span z: CalculiX vs built-in %.3g, vs analytic %.3g "
               "of the peak %.4g m\n", vs_builtin / peak, vs_analytic / peak, peak);
-  EXPECT_LT(vs_builtin, 0.02 * peak);
-  EXPECT_LT(vs_analytic, 0.02 * peak);
+  // As for the free set (above). Measured: 0.15 % of the peak from the built-in run, 0.14 %
+  // from the analytic one (the built-in craig-bampton run is within 1 %: test_modal_scenes.cpp).
+  EXPECT_LT(vs_builtin, 0.005 * peak);
+  EXPECT_LT(vs_analytic, 0.005 * peak);
 }
 
 }  // namespace
