@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bodies/modal/modes_file.h"
+#include "support/truss_beam.h"
 
 namespace flexmbd {
 namespace {
@@ -431,6 +432,87 @@ TEST(ModesFile, AtOnAPlate) {
   EXPECT_EQ(b.at(1.0, 0.0).u0, Vector3d(0.2, -0.1, 0.0));
   EXPECT_NEAR(b.at(1.0, 0.0).Phi(2, 0), -0.5, 1e-15);  // unit modal mass: 4 c^2 = 1
   EXPECT_THROW(b.at(0.5, 0.5), std::invalid_argument);
+}
+
+// A solid mesh (no rotational dofs: the truss of support/truss_beam.h, 1.2 m long) with one
+// mode w = x^2 along z, its sections turning by theta_y = -w' = -2 x (u_x = theta_y z): the
+// rotation at a point is its section's least-squares rigid rotation, here exact.
+TEST(ModesFile, SolidMeshRotationIsTheSectionRotation) {
+  test::TrussBeam t;
+  spec::ModesData d = test::trussBeam(t);
+  d.solid_stiffness.reset();
+  d.solid_mass.reset();
+  spec::ModeShapeData mode;
+  mode.path = "mode 1";
+  mode.frequency_hz = 10;
+  for (const auto& n : d.nodes) {
+    const double x = n.position[0], z = n.position[2];
+    mode.shape.push_back({-2 * x * z, 0, x * x, 0, 0, 0});
+    mode.has_rotations.push_back(false);
+  }
+  d.modes.push_back(mode);
+  const double L = t.length;
+  const auto point = [L](double s, double) { return Vector3d((s - 0.5) * L, 0, 0); };
+  const ModalBasis b = basisFromModesData(d, 1, point);
+  for (double s : {0.0, 0.5, 1.0}) {
+    const ModalPoint p = b.at(s, -1);
+    const double x = (s - 0.5) * L, scale = b.at(1.0, -1).Phi(2, 0) / (L * L / 4);
+    EXPECT_NEAR(p.Psi(1, 0), -2 * x * scale, 1e-12) << s;
+    EXPECT_NEAR(p.Psi(0, 0), 0.0, 1e-12) << s;
+    EXPECT_NEAR(p.Psi(2, 0), 0.0, 1e-12) << s;
+  }
+  // The nodes themselves keep no rotation (display and inertia: translations only).
+  EXPECT_EQ(b.nodes.back().Psi.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NE(b.description.find("least-squares rigid rotation"), std::string::npos);
+}
+
+TEST(ModesFile, SolidMeshSectionOnALineThrows) {
+  // Only the axis nodes of a section: its rotation about the axis is not defined.
+  test::TrussBeam t;
+  spec::ModesData d = test::trussBeam(t);
+  spec::ModeShapeData mode;
+  mode.path = "mode 1";
+  mode.frequency_hz = 10;
+  for (std::size_t i = 0; i < d.nodes.size(); ++i) {
+    mode.shape.push_back({0, 0, d.nodes[i].position[0], 0, 0, 0});
+    mode.has_rotations.push_back(false);
+  }
+  d.modes.push_back(mode);
+  // Move the corners of the last section off it: it keeps its axis node alone.
+  for (int c = 1; c <= 4; ++c) d.nodes[test::trussNode(t.bays, c)].position[0] -= 0.01;
+  const double L = t.length;
+  const ModalBasis b =
+      basisFromModesData(d, 1, [L](double s, double) { return Vector3d((s - 0.5) * L, 0, 0); });
+  EXPECT_THROW(b.at(1.0, -1), std::invalid_argument);
+  EXPECT_NO_THROW(b.at(0.0, -1));
+}
+
+TEST(ModesFile, CraigBamptonOfASolidMesh) {
+  test::TrussBeam t;
+  const spec::ModesData d = test::trussBeam(t);
+  const double L = t.length;
+  const auto point = [L](double s, double) { return Vector3d((s - 0.5) * L, 0, 0); };
+  ModesFileOptions o;
+  o.mode_set = "craig-bampton";
+  o.interface_s = {0.0, 1.0, 1.0};  // the last station twice: merged, rotations if either
+  o.interface_rotations = {false, false, true};
+  const ModalBasis b = basisFromModesData(d, 4, point, o);
+  // 4 fixed-interface + 3 + 6 constraint modes - 6 rigid.
+  ASSERT_EQ(b.modes(), 7);
+  // Unit modal mass for the node masses (1 kg each), Kaa diagonal and = (2 pi f)^2.
+  MatrixXd G = MatrixXd::Zero(7, 7);
+  for (const auto& p : b.mass_points) G += p.m * p.Phi.transpose() * p.Phi;
+  EXPECT_LT((G - MatrixXd::Identity(7, 7)).cwiseAbs().maxCoeff(), 1e-8);
+  for (int k = 0; k < 7; ++k)
+    EXPECT_NEAR(b.Kaa(k, k), std::pow(kTwoPi * b.frequencies_hz(k), 2), 1e-8 * b.Kaa(k, k));
+  EXPECT_NE(b.description.find("Craig-Bampton modes of truss.sti"), std::string::npos)
+      << b.description;
+  // Without the matrices: an error, not the free modes silently.
+  spec::ModesData no_matrices = d;
+  no_matrices.solid_stiffness.reset();
+  no_matrices.modes.push_back({"mode 1", 10, std::vector<std::array<double, 6>>(d.nodes.size(), {0, 0, 1, 0, 0, 0}),
+                               std::vector<bool>(d.nodes.size(), false)});
+  EXPECT_THROW(basisFromModesData(no_matrices, 1, point, o), std::invalid_argument);
 }
 
 }  // namespace
