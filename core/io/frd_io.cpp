@@ -389,6 +389,10 @@ std::vector<spec::Issue> modesDataFromFrd(const std::string& frd_text, const std
                                           double density, const CalculixMatrixFiles& matrices,
                                           spec::ModesData& out) {
   out = spec::ModesData{};
+  const bool have_matrices = !matrices.dof.empty() || !matrices.sti.empty() || !matrices.mas.empty();
+  if (have_matrices && (matrices.dof.empty() || matrices.sti.empty() || matrices.mas.empty()))
+    return {{"", "a CalculiX job's matrices need all of " + matrices.dof_name + ", " +
+                     matrices.sti_name + " and " + matrices.mas_name}};
   FrdMesh mesh;
   std::vector<spec::Issue> issues = parseFrd(frd_text, mesh);
   if (!issues.empty()) return issues;
@@ -401,11 +405,7 @@ std::vector<spec::Issue> modesDataFromFrd(const std::string& frd_text, const std
     if (u == 0) u = count++;
   std::vector<double> masses;
   std::string mass_origin;
-  const bool have_matrices = !matrices.dof.empty() || !matrices.sti.empty() || !matrices.mas.empty();
   if (have_matrices) {
-    if (matrices.dof.empty() || matrices.sti.empty() || matrices.mas.empty())
-      return {{"", "a CalculiX job's matrices need all of " + matrices.dof_name + ", " +
-                       matrices.sti_name + " and " + matrices.mas_name}};
     std::vector<int> dof_of;
     issues = readDofMap(matrices, mesh, used, dof_of);
     spec::SparseDofMatrix K, M;
