@@ -88,6 +88,14 @@ inline bool runCalculix(const std::string& dir, const std::string& job, const Ca
   return std::system(command.c_str()) == 0 && std::filesystem::exists(dir + "/" + job + ".frd");
 }
 
+// Removes a test's CalculiX directory when the test passed (kept for a look otherwise).
+struct CalculixCleanup {
+  std::string dir;
+  ~CalculixCleanup() {
+    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
+  }
+};
+
 // A fresh directory for one test's CalculiX job.
 inline std::string calculixDirectory(const std::string& name) {
   const std::string dir = (std::filesystem::temp_directory_path() /

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -58,6 +60,7 @@ TEST(ModesFileCalculix, FreeFreeBeamMatchesEulerBernoulliAndTheFeBeam) {
   // 1 m x 20 mm x 20 mm steel, 40 x 2 x 2 C3D20R: free-free, 16 modes (6 rigid).
   test::CalculixBeam b;
   const std::string dir = test::calculixDirectory("free");
+  const test::CalculixCleanup cleanup{dir};
   ASSERT_TRUE(test::runCalculix(dir, "beam", b)) << "see " << dir << "/beam.log";
   const spec::ModesData d = importJob(dir, "beam", b.density, false);
   ASSERT_EQ(d.nodes.size(), 1221u);  // 41 x 9 corner + 40 x 9 + 41 x 12 midside nodes
@@ -156,6 +159,7 @@ std::vector<std::vector<double>> seedRun(const std::vector<std::pair<std::string
 TEST(ModesFileCalculix, SeedBeamRunsWithCalculixFreeModes) {
   FLEXMBD_REQUIRE_CCX();
   const std::string dir = test::calculixDirectory("seed");
+  const test::CalculixCleanup cleanup{dir};
   ASSERT_TRUE(test::runCalculix(dir, "seed", seedBeam())) << "see " << dir << "/seed.log";
   // 10 free-free modes either way: flexmbd's FE beam, and CalculiX's solid.
   const auto builtin = seedRun({{"bodies.beam.formulation.mode_set", "\"free\""},
@@ -198,6 +202,7 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCalculixFreeModes) {
 TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
   FLEXMBD_REQUIRE_CCX();
   const std::string dir = test::calculixDirectory("seed-cb");
+  const test::CalculixCleanup cleanup{dir};
   test::CalculixBeam b = seedBeam();
   b.matrices = true;
   ASSERT_TRUE(test::runCalculix(dir, "seed", b)) << "see " << dir << "/seed.log";
@@ -216,6 +221,16 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
       << body->basis().description;
   const auto builtin = seedRun({});
   const auto calculix = seedRun(cb);
+  // The CLI reports what was done: a model beside the job, its modes_file relative to it.
+  std::string beside = test::readModel("seed-modal-beam.json");
+  ASSERT_TRUE(io::applyOverrides(beside, {{"bodies.beam.formulation.modes_file", "\"seed.frd\""}}).empty());
+  std::ofstream(dir + "/seed-model.json") << beside;
+  const std::string cmd = std::string(FLEXMBD_BINARY) + " modes '" + dir + "/seed-model.json' beam > '" +
+                          dir + "/modes.out' 2> '" + dir + "/modes.err'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << io::readFile(dir + "/modes.err");
+  const std::string told = io::readFile(dir + "/modes.err");
+  EXPECT_NE(told.find("Craig-Bampton modes of seed.sti and seed.mas"), std::string::npos) << told;
+  EXPECT_NE(told.find("CalculiX seed.frd: 80 elements"), std::string::npos) << told;
   const double f_calculix = seedFirstFrequency(cb);
   std::printf("first pinned-pinned frequency: built-in %.5f Hz, CalculiX %.5f Hz\n",
               seedFirstFrequency({}), f_calculix);
