@@ -43,7 +43,7 @@ target_compile_definitions(flexmbd_fuzz_targets PRIVATE
   FLEXMBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # fuzz_model, fuzz_modes, ...: harness.cpp with the entry point of one target.
-foreach(name model modes expression csv rest stream)
+foreach(name model modes frd expression csv rest stream)
   add_executable(fuzz_${name} harness.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE FLEXMBD_FUZZ_TARGET=${name})
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,${FUZZ_CHECKS}

@@ -3,6 +3,7 @@
 
 #include "bodies/modal/modes_file.h"
 #include "io/csv.h"
+#include "io/frd_io.h"
 #include "io/model_io_reader.h"
 #include "io/model_writer.h"
 #include "io/modes_file_io.h"
@@ -70,6 +71,20 @@ Outcome modes(const std::uint8_t* data, std::size_t size) {
   if (!issues.empty()) return {false, firstIssue(issues)};
   try {
     basisFromModesData(d, 2);
+  } catch (const std::invalid_argument& e) {
+    return {false, std::string("basis: ") + e.what()};
+  }
+  return {true, ""};
+}
+
+Outcome frd(const std::uint8_t* data, std::size_t size) {
+  spec::ModesData d;
+  const std::vector<spec::Issue> issues = io::modesDataFromFrd(text(data, size), "fuzz.frd", 7850, {}, d);
+  if (!issues.empty()) return {false, firstIssue(issues)};
+  try {
+    const ModalBasis b = basisFromModesData(
+        d, 1, [](double s, double) { return Eigen::Vector3d(s - 0.5, 0, 0); });
+    b.at(0.0, -1);
   } catch (const std::invalid_argument& e) {
     return {false, std::string("basis: ") + e.what()};
   }

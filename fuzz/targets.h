@@ -29,6 +29,10 @@ Outcome model(const std::uint8_t* data, std::size_t size);
 // A modes file (io::parseModesFile); a valid one is turned into a modal basis of 2 modes
 // (basisFromModesData, whose std::invalid_argument is an answer, not a bug).
 Outcome modes(const std::uint8_t* data, std::size_t size);
+// A CalculiX .frd (io::modesDataFromFrd, density 7850 kg/m^3, no matrices); a valid one is
+// turned into a modal basis of 1 mode of a 1 m beam (basisFromModesData, whose
+// std::invalid_argument is an answer, not a bug), and the point at s = 0 is asked for.
+Outcome frd(const std::uint8_t* data, std::size_t size);
 // An expression of t (Expression::check, then compile, copy, assign, evaluate and
 // differentiate at a few times); texts longer than the reader accepts are skipped.
 Outcome expression(const std::uint8_t* data, std::size_t size);

@@ -46,9 +46,12 @@ struct FrdReader {
   bool integer(std::size_t from, std::size_t width, int& v, const char* what) {
     double d = 0.0;
     if (!field(from, width, d, what)) return false;
+    if (!(std::abs(d) <= 2e9) || d != std::floor(d)) {
+      problem(std::string(what) + " must be an integer of at most 2e9");
+      return false;
+    }
     v = static_cast<int>(d);
-    if (v != d) problem(std::string(what) + " must be an integer");
-    return v == d;
+    return true;
   }
   // The last integer of a block header: 0 short records, 1 long, 2 binary.
   int recordFormat() {

@@ -89,6 +89,16 @@ TEST(FuzzRegressions, ModesFileInputsAreReadOrRefusedWithTheirProblem) {
   EXPECT_GT(replay("modes", modes, expected), 0);
 }
 
+TEST(FuzzRegressions, FrdInputsAreReadOrRefusedWithTheirProblem) {
+  const std::map<std::string, Expected> expected{
+      {"empty.frd", {false, "no node block"}},
+      {"binary.frd", {false, "line 2: binary .frd records are not read"}},
+      {"huge-node-number.frd", {false, "line 3: a node number must be an integer of at most 2e9"}},
+      {"brick.frd", {true, ""}},
+  };
+  EXPECT_GT(replay("frd", frd, expected), 0);
+}
+
 TEST(FuzzRegressions, ExpressionInputsCompileOrAreRefused) {
   const std::map<std::string, Expected> expected{
       // The first valid input the harness ran: Expression's copy assignment called itself.
