@@ -186,8 +186,17 @@ Drawing draw(const spec::Body& b, const Body& body) {
   }
   if (b.type == spec::BodyType::Beam) {
     const Vec3 axis = toBodyAxes(specVec(b.to), r, p) - toBodyAxes(specVec(b.from), r, p);
-    std::vector<int> order(count);
-    for (int i = 0; i < count; ++i) order[i] = i;
+    // A solid mesh (a CalculiX .frd) is drawn along the nodes on its axis.
+    const bool solid = b.formulation.modes_data && b.formulation.modes_data->solid;
+    const double off_axis = 1e-6 * axis.norm();
+    std::vector<int> order;
+    for (int i = 0; i < count; ++i)
+      if (!solid || (nodes[i].u0 - nodes[i].u0.dot(axis) / axis.squaredNorm() * axis).norm() <= off_axis)
+        order.push_back(i);
+    if (order.size() < 2) {
+      order.resize(count);
+      for (int i = 0; i < count; ++i) order[i] = i;
+    }
     std::sort(order.begin(), order.end(),
               [&](int i, int j) { return nodes[i].u0.dot(axis) < nodes[j].u0.dot(axis); });
     d.line = std::move(order);

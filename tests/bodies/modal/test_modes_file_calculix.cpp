@@ -13,6 +13,7 @@
 
 #include "bodies/modal/beam_modes.h"
 #include "bodies/modal/modal_body.h"
+#include "bodies/modal/modal_descriptor.h"
 #include "bodies/modal/modes_file.h"
 #include "io/frd_io.h"
 #include "io/model_io.h"
@@ -219,6 +220,11 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
   EXPECT_EQ(body->modes(), 8);
   EXPECT_NE(body->basis().description.find("Craig-Bampton modes of seed.sti"), std::string::npos)
       << body->basis().description;
+  // Drawn along its axis: the 41 nodes at y = z = 0 (of 773).
+  const Drawing drawing = modalFormulation().draw(sim->model().bodies[0], *body);
+  ASSERT_TRUE(drawing.line.has_value());
+  EXPECT_EQ(drawing.line->size(), 41u);
+  EXPECT_EQ(drawing.node_points.size(), 773u);
   const auto builtin = seedRun({});
   const auto calculix = seedRun(cb);
   // The CLI reports what was done: a model beside the job, its modes_file relative to it.
