@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "io/matrix_market_io.h"
+#include "math/gauss_legendre.h"
 
 namespace flexmbd::io {
 
@@ -228,25 +229,77 @@ double brickShape(int a, int count, const Eigen::Vector3d& xi, Eigen::Vector3d& 
   return bubble * f(p) * f(q) / 4;
 }
 
+// Shape function of tetrahedron node `a` (count 4 or 10: corners, then the midsides of the
+// edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4, as C3D10 and the .frd list them) at xi, with its
+// gradient; volume coordinates L = (1 - xi - eta - zeta, xi, eta, zeta).
+double tetShape(int a, int count, const Eigen::Vector3d& xi, Eigen::Vector3d& grad) {
+  const double L[4] = {1 - xi.sum(), xi(0), xi(1), xi(2)};
+  const Eigen::Vector3d dL[4] = {-Eigen::Vector3d::Ones(), Eigen::Vector3d::UnitX(),
+                                 Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  if (count == 4) {
+    grad = dL[a];
+    return L[a];
+  }
+  if (a < 4) {
+    grad = (4 * L[a] - 1) * dL[a];
+    return L[a] * (2 * L[a] - 1);
+  }
+  static const int edge[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+  const int i = edge[a - 4][0], j = edge[a - 4][1];
+  grad = 4 * (L[i] * dL[j] + L[j] * dL[i]);
+  return 4 * L[i] * L[j];
+}
+
+struct QuadraturePoint {
+  Eigen::Vector3d xi;
+  double weight;
+};
+
+// 3 x 3 x 3 Gauss points on [-1, 1]^3 (exact for the he20 mass integrand of a straight brick).
+std::vector<QuadraturePoint> brickRule() {
+  double x[5], w[5];
+  gauss::onSymmetric(3, x, w);
+  std::vector<QuadraturePoint> rule;
+  for (int i = 0; i < 27; ++i)
+    rule.push_back({{x[i % 3], x[(i / 3) % 3], x[i / 9]}, w[i % 3] * w[(i / 3) % 3] * w[i / 9]});
+  return rule;
+}
+
+// 4 x 4 x 4 Gauss points of the unit cube collapsed onto the unit tetrahedron (xi = u,
+// eta = v (1 - u), zeta = w (1 - u)(1 - v), Jacobian (1 - u)^2 (1 - v)): exact for
+// polynomials of degree 4 (the tet10 mass integrand), the weights summing to 1/6.
+std::vector<QuadraturePoint> tetRule() {
+  double x[5], w[5];
+  gauss::onUnit(4, x, w);
+  std::vector<QuadraturePoint> rule;
+  for (int i = 0; i < 64; ++i) {
+    const double u = x[i % 4], v = x[(i / 4) % 4], t = x[i / 16];
+    rule.push_back({{u, v * (1 - u), t * (1 - u) * (1 - v)},
+                    w[i % 4] * w[(i / 4) % 4] * w[i / 16] * (1 - u) * (1 - u) * (1 - v)});
+  }
+  return rule;
+}
+
+using ShapeFunction = double (*)(int, int, const Eigen::Vector3d&, Eigen::Vector3d&);
+
 // Element volume and the HRZ weights (diagonal of the consistent mass per unit density) by
-// 3 x 3 x 3 Gauss quadrature; false when the map is not positive at a Gauss point.
-bool brickIntegrals(const FrdMesh& mesh, const FrdMesh::Element& e, double& volume,
-                    std::vector<double>& weights) {
+// the quadrature `rule`; false when the map is not positive at a quadrature point.
+bool elementIntegrals(const FrdMesh& mesh, const FrdMesh::Element& e, ShapeFunction shape,
+                      const std::vector<QuadraturePoint>& rule, double& volume,
+                      std::vector<double>& weights) {
   const int count = static_cast<int>(e.nodes.size());
-  const double g = std::sqrt(0.6), point[3] = {-g, 0.0, g}, weight[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
   volume = 0.0;
   weights.assign(count, 0.0);
   std::vector<double> N(count);
-  for (int i = 0; i < 27; ++i) {
-    const Eigen::Vector3d xi(point[i % 3], point[(i / 3) % 3], point[i / 9]);
+  for (const QuadraturePoint& q : rule) {
     Eigen::Matrix3d J = Eigen::Matrix3d::Zero();  // dx / dxi
     for (int a = 0; a < count; ++a) {
       Eigen::Vector3d grad;
-      N[a] = brickShape(a, count, xi, grad);
+      N[a] = shape(a, count, q.xi, grad);
       const auto& x = mesh.positions[e.nodes[a]];
       J += Eigen::Vector3d(x[0], x[1], x[2]) * grad.transpose();
     }
-    const double dV = J.determinant() * weight[i % 3] * weight[(i / 3) % 3] * weight[i / 9];
+    const double dV = J.determinant() * q.weight;
     if (!(dV > 0.0)) return false;
     volume += dV;
     for (int a = 0; a < count; ++a) weights[a] += N[a] * N[a] * dV;
@@ -263,17 +316,22 @@ std::vector<spec::Issue> lumpedNodeMasses(const FrdMesh& mesh, double density,
   if (!(density > 0.0)) return {{"", "the body's density must be > 0 to lump the mesh's mass"}};
   std::vector<double> w;
   for (const FrdMesh::Element& e : mesh.elements) {
-    const bool brick = (e.type == 1 && e.nodes.size() == 8) || (e.type == 4 && e.nodes.size() == 20);
-    if (!brick) {
+    const std::size_t n = e.nodes.size();
+    const bool brick = (e.type == 1 && n == 8) || (e.type == 4 && n == 20);
+    const bool tet = (e.type == 3 && n == 4) || (e.type == 6 && n == 10);
+    if (!brick && !tet) {
       issues.push_back({lineName(e.line), "element " + std::to_string(e.id) + ": type " +
                                               std::to_string(e.type) + " with " +
-                                              std::to_string(e.nodes.size()) +
-                                              " nodes cannot be lumped (he8 and he20 can: C3D8, "
-                                              "C3D20 and their variants); or give the mass matrix "
+                                              std::to_string(n) +
+                                              " nodes cannot be lumped (he8, he20, tet4 and "
+                                              "tet10 can: C3D8, C3D20, C3D4, C3D10 and their "
+                                              "variants); or give the mass matrix "
                                               "(*FREQUENCY, SOLVER=MATRIXSTORAGE)"});
     } else {
       double volume = 0.0;
-      if (!brickIntegrals(mesh, e, volume, w)) {
+      static const std::vector<QuadraturePoint> brick_rule = brickRule(), tet_rule = tetRule();
+      if (!elementIntegrals(mesh, e, brick ? brickShape : tetShape, brick ? brick_rule : tet_rule,
+                            volume, w)) {
         issues.push_back({lineName(e.line), "element " + std::to_string(e.id) +
                                                 " is inside out or degenerate (its Jacobian is not "
                                                 "positive)"});

@@ -139,6 +139,33 @@ TEST(FrdIo, He20MassesKeepTheTotalAndTheCentreOfMass) {
   EXPECT_TRUE(hasIssue(lumpedNodeMasses(mesh, 1000, m), "line 0", "inside out"));
 }
 
+TEST(FrdIo, TetMassesAreTheHrzSharesOfTheConsistentMass) {
+  // The unit tetrahedron (volume 1/6) at 6000 kg/m^3: 1000 kg. A straight tet10's consistent
+  // mass diagonal is m/70 at the corners and 8m/105 at the midsides, so HRZ gives them 1/36 and
+  // 4/27 of the mass; a tet4 gets equal quarters. The .frd order of C3D10 is ccx's (checked
+  // with ccx 2.20): corners, then the edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4.
+  FrdMesh mesh;
+  const std::array<double, 3> p[10] = {{0, 0, 0},     {1, 0, 0},   {0, 1, 0},    {0, 0, 1},
+                                       {0.5, 0, 0},   {0.5, 0.5, 0}, {0, 0.5, 0}, {0, 0, 0.5},
+                                       {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (int k = 0; k < 10; ++k) mesh.node_ids.push_back(k + 1), mesh.positions.push_back(p[k]);
+  FrdMesh::Element e;
+  e.type = 6;
+  for (int k = 0; k < 10; ++k) e.nodes.push_back(k);
+  mesh.elements.push_back(e);
+  std::vector<double> m;
+  ASSERT_TRUE(lumpedNodeMasses(mesh, 6000, m).empty());
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(m[k], 1000.0 / 36, 1e-9) << k;
+  for (int k = 4; k < 10; ++k) EXPECT_NEAR(m[k], 4000.0 / 27, 1e-9) << k;
+  mesh.elements[0].type = 3;
+  mesh.elements[0].nodes.resize(4);
+  ASSERT_TRUE(lumpedNodeMasses(mesh, 6000, m).empty());
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(m[k], 250.0, 1e-9) << k;
+  // A wedge (type 2) cannot be lumped: the issue says what can.
+  mesh.elements[0].type = 2;
+  EXPECT_TRUE(hasIssue(lumpedNodeMasses(mesh, 6000, m), "line 0", "tet10"));
+}
+
 TEST(FrdIo, ModesDataFromTheFrdAlone) {
   spec::ModesData d;
   const auto issues = modesDataFromFrd(brickFrd(2, 1, 0.5), "brick.frd", 1000, {}, d);
