@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bodies/modal/beam_modes.h"
+#include "bodies/modal/eigen_modes.h"
 #include "bodies/modal/modal_body.h"
 #include "bodies/modal/modal_descriptor.h"
 #include "bodies/modal/modes_file.h"
@@ -198,6 +199,45 @@ TEST(ModesFileCalculix, SeedBeamRunsWithCalculixFreeModes) {
               "peak %.4g m\n", vs_builtin / peak, vs_analytic / peak, peak);
   EXPECT_LT(vs_builtin, 0.005 * peak);
   EXPECT_LT(vs_analytic, 0.01 * peak);
+}
+
+// A solid mesh's matrix over its node translations, both triangles.
+Eigen::SparseMatrix<double> sparseOf(const spec::SparseDofMatrix& A) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t k = 0; k < A.values.size(); ++k) {
+    t.emplace_back(A.rows[k], A.columns[k], A.values[k]);
+    if (A.rows[k] != A.columns[k]) t.emplace_back(A.columns[k], A.rows[k], A.values[k]);
+  }
+  Eigen::SparseMatrix<double> S(A.size, A.size);
+  S.setFromTriplets(t.begin(), t.end());
+  return S;
+}
+
+TEST(ModesFileCalculix, TheJobsMatricesGiveItsFrequencies) {
+  FLEXMBD_REQUIRE_CCX();
+  // The import of job.sti, job.mas and job.dof (node-major reordering included) checked
+  // against ccx's own eigenvalues: the free-free problem of the matrices read, solved by
+  // flexmbd's sparse Lanczos, gives the .frd's frequencies (printed there to 10 digits).
+  const std::string dir = test::calculixDirectory("matrices");
+  const test::CalculixCleanup cleanup{dir};
+  test::CalculixBeam b = seedBeam();
+  b.matrices = true;
+  ASSERT_TRUE(test::runCalculix(dir, "seed", b)) << "see " << dir << "/seed.log";
+  const spec::ModesData d = importJob(dir, "seed", b.density, true);
+  ASSERT_TRUE(d.solid_stiffness && d.solid_mass);
+  EigenSolveOptions o;
+  o.shift = -1.0;  // below the rigid-body modes (K is singular)
+  const EigenModes e = lowestModes(sparseOf(*d.solid_stiffness), sparseOf(*d.solid_mass), 16, o);
+  for (int k = 6; k < 16; ++k) {
+    const double hz = std::sqrt(e.values(k)) / kTwoPi, file_hz = d.modes[k].frequency_hz;
+    EXPECT_NEAR(hz, file_hz, 1e-6 * file_hz) << k;
+  }
+  // And the shapes: the .frd's first elastic mode, as ccx normalizes it (unit modal mass).
+  const Eigen::SparseMatrix<double> M = sparseOf(*d.solid_mass);
+  Eigen::VectorXd phi(M.rows());
+  for (std::size_t i = 0; i < d.nodes.size(); ++i)
+    for (int j = 0; j < 3; ++j) phi(3 * i + j) = d.modes[6].shape[i][j];
+  EXPECT_NEAR(phi.dot(M * phi), 1.0, 1e-4);  // the .frd prints 6 digits
 }
 
 TEST(ModesFileCalculix, SeedBeamRunsWithCraigBamptonModesOfCalculixMatrices) {
