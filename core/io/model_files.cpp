@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 #include "bodies/registry.h"
 #include "io/frd_io.h"
@@ -18,10 +19,16 @@ std::string directoryOf(const std::string& path) {
 }
 
 namespace {
-// The file's text, "" when it does not exist.
+// The file's text, "" when it does not exist; throws std::runtime_error above the size limit
+// of modes files.
 std::string readIfPresent(const std::string& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return "";
+  const auto bytes = std::filesystem::file_size(file, ec);
+  if (!ec && bytes > kMaxModesFileBytes) {
+    throw std::runtime_error(file + ": " + std::to_string(bytes) + " bytes; files of at most " +
+                             std::to_string(kMaxModesFileBytes >> 20) + " MB are read");
+  }
   return readFile(file);
 }
 

@@ -86,6 +86,14 @@ TEST(ModelFiles, FrdProblemsNameTheFileAndLine) {
   ASSERT_FALSE(m.issues.empty());
   EXPECT_NE(m.issues[0].message.find("need all of bad.dof, bad.sti and bad.mas"), std::string::npos)
       << m.issues[0].message;
+  // A matrix file above the modes files' limit is not read (a sparse file: no disk used).
+  { std::ofstream(dir + "/bad.sti") << "1"; }
+  std::filesystem::resize_file(dir + "/bad.sti", io::kMaxModesFileBytes + 1);
+  m = loadModel(modesFileModel(), dir, {{"bodies.rod.formulation.modes_file", "\"bad.frd\""}}, Compile::No);
+  ASSERT_FALSE(m.issues.empty());
+  EXPECT_NE(m.issues[0].message.find("bad.sti: 268435457 bytes; files of at most 256 MB are read"),
+            std::string::npos)
+      << m.issues[0].message;
   std::filesystem::remove_all(dir);
 }
 
