@@ -382,8 +382,14 @@ std::vector<spec::Issue> readDofMap(const CalculixMatrixFiles& f, const FrdMesh&
                                    " is not a translation of a node of the .frd's elements"});
       continue;
     }
-    dof_of.push_back(3 * used[it->second] + direction - 1);
-    seen[dof_of.back()] = 1;
+    const int dof = 3 * used[it->second] + direction - 1;
+    if (seen[dof]) {
+      issues.push_back({where, "node " + std::to_string(node) + " direction " +
+                                   std::to_string(direction) + " is listed twice"});
+      continue;
+    }
+    dof_of.push_back(dof);
+    seen[dof] = 1;
   }
   for (std::size_t d = 0; d < seen.size() && issues.empty(); ++d) {
     if (!seen[d]) issues.push_back({f.dof_name, "has no equation for a dof of the mesh (the "

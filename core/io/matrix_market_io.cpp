@@ -12,6 +12,8 @@ namespace {
 
 // Problems reported per file, at most.
 constexpr std::size_t kMaxIssues = 20;
+// Largest row or column count read (an int holds the indices).
+constexpr long long kMaxSize = 1000000000;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -106,9 +108,10 @@ std::vector<spec::Issue> parseMatrixMarket(const std::string& text, CoordinateMa
   std::istringstream size(line);
   std::string extra;
   if (!(size >> rows >> columns >> entries) || (size >> extra) || rows < 1 || columns < 1 ||
-      entries < 0) {
+      entries < 0 || rows > kMaxSize || columns > kMaxSize) {
     return {{lineName(lines.number),
-             "expected the size line \"rows columns entries\" (positive), got \"" + line + "\""}};
+             "expected the size line \"rows columns entries\" (positive, at most 1e9 rows and "
+             "columns), got \"" + line + "\""}};
   }
   out.rows = static_cast<int>(rows);
   out.columns = static_cast<int>(columns);

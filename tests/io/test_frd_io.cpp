@@ -208,6 +208,11 @@ TEST(FrdIo, CalculixMatricesAreMappedToNodeMajorDofs) {
   f.sti = "1 1 7\n2 1 3\n";
   EXPECT_TRUE(hasIssue(modesDataFromFrd(brickFrd(), "b.frd", 0, f, d), "b.sti: line 2", "below"));
   f.sti = "1 1 7\n";
+  std::string twice = f.dof;
+  twice.replace(4, 3, "8.1");  // line 2 names node 8's x again
+  f.dof.swap(twice);
+  EXPECT_TRUE(hasIssue(modesDataFromFrd(brickFrd(), "b.frd", 0, f, d), "b.dof: line 2", "listed twice"));
+  f.dof.swap(twice);
   f.dof.replace(0, 3, "9.1");
   EXPECT_TRUE(hasIssue(modesDataFromFrd(brickFrd(), "b.frd", 0, f, d), "b.dof: line 1", "node 9"));
   f.mas.clear();

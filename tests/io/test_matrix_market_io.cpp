@@ -57,6 +57,9 @@ TEST(MatrixMarketIo, BadInputIsReportedWithItsLine) {
                        "", "size line"));
   EXPECT_TRUE(hasIssue(parseMatrixMarket("%%MatrixMarket matrix coordinate real general\n2 x 1\n", m),
                        "line 2", "size line"));
+  EXPECT_TRUE(hasIssue(
+      parseMatrixMarket("%%MatrixMarket matrix coordinate real general\n3000000000 3 1\n", m),
+      "line 2", "at most 1e9"));
   const std::string head = "%%MatrixMarket matrix coordinate real symmetric\n% c\n3 3 3\n";
   // Index out of range, a value that is not a number, a row that is short, the upper triangle.
   const auto issues = parseMatrixMarket(head + "1 4 1\n2 2 abc\n3 3\n1 2 5\n", m);
