@@ -82,6 +82,12 @@ struct ModesFileOptions {
 // to make Phi^T K Phi diagonal (Rayleigh-Ritz with the node masses). "craig-bampton" on a
 // solid mesh without matrices throws std::invalid_argument; on any other file (which gives
 // the modes or small matrices) the file's free modes are used and `description` says so.
+// A solid mesh's kept shapes (free or Craig-Bampton) are always rotated within their span so
+// that Phi^T K Phi is diagonal with the node masses (the body's inertia), K being
+// d.solid_stiffness when given, else known from the file's frequencies when d.mass_normalized
+// (Phi^T K Phi = diag(omega^2) for the file's own shapes); the frequencies are then those.
+// On a solid mesh at(s, v) gives the node's translation and its section's least-squares
+// rotation (d.solid).
 ModalBasis basisFromModesData(const spec::ModesData& d, int modes,
                               std::function<Eigen::Vector3d(double s, double v)> materialPoint,
                               const ModesFileOptions& options);
