@@ -101,9 +101,18 @@ bool modalBasis(const spec::Body& b, const BodyContext& context, ModalBodyData& 
       // Modes from a file: the frame as for the built-in FE models.
       const double L = (specVec(b.to) - specVec(b.from)).norm();
       const double a = specVec(b.u).norm(), c = specVec(b.v).norm();
-      d.basis = basisFromModesData(*f.modes_data, f.modes, [=](double s, double v) {
-        return beam ? Vec3((s - 0.5) * L, 0, 0) : Vec3((s - 0.5) * a, (v - 0.5) * c, 0);
-      });
+      ModesFileOptions options;
+      options.mode_set = f.mode_set;
+      for (const Attachment& at : context.attachments) {
+        options.interface_s.push_back(at.at[0]);
+        options.interface_rotations.push_back(at.rotations);
+      }
+      d.basis = basisFromModesData(
+          *f.modes_data, f.modes,
+          [=](double s, double v) {
+            return beam ? Vec3((s - 0.5) * L, 0, 0) : Vec3((s - 0.5) * a, (v - 0.5) * c, 0);
+          },
+          options);
     } else if (beam) {
       d.basis = beamModes(beamModalInput(b, context));
     } else {
@@ -177,8 +186,17 @@ Drawing draw(const spec::Body& b, const Body& body) {
   }
   if (b.type == spec::BodyType::Beam) {
     const Vec3 axis = toBodyAxes(specVec(b.to), r, p) - toBodyAxes(specVec(b.from), r, p);
-    std::vector<int> order(count);
-    for (int i = 0; i < count; ++i) order[i] = i;
+    // A solid mesh (a CalculiX .frd) is drawn along the nodes on its axis.
+    const bool solid = b.formulation.modes_data && b.formulation.modes_data->solid;
+    const double off_axis = 1e-6 * axis.norm();
+    std::vector<int> order;
+    for (int i = 0; i < count; ++i)
+      if (!solid || (nodes[i].u0 - nodes[i].u0.dot(axis) / axis.squaredNorm() * axis).norm() <= off_axis)
+        order.push_back(i);
+    if (order.size() < 2) {
+      order.resize(count);
+      for (int i = 0; i < count; ++i) order[i] = i;
+    }
     std::sort(order.begin(), order.end(),
               [&](int i, int j) { return nodes[i].u0.dot(axis) < nodes[j].u0.dot(axis); });
     d.line = std::move(order);
