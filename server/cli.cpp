@@ -21,6 +21,7 @@
 #include "io/csv.h"
 #include "io/model_files.h"
 #include "io/model_io.h"
+#include "io/vtk_writer.h"
 #include "model_loader.h"
 #include "model_store.h"
 #include "rest.h"
@@ -95,6 +96,54 @@ std::string summary(const RunResult& r) {
   return s.str();
 }
 
+// --vtk DIR: the ParaView series of a run (docs/paraview.md), one .vtu per row. A row that
+// cannot be written stops the series (the run and its CSV go on) and is reported at the end.
+class VtkOutput {
+ public:
+  // False (the message printed) when the model's scene or the folder cannot be made.
+  bool open(const std::string& dir, const std::string& model_file, const spec::Model& model) {
+    try {
+      scene_ = std::make_unique<io::VtkScene>(model);
+      writer_ = std::make_unique<io::VtkSeriesWriter>(
+          *scene_, dir, io::vtkStem(std::filesystem::path(model_file).stem().string()));
+    } catch (const std::exception& e) {
+      std::cerr << "flexmbd run: --vtk " << dir << ": " << e.what() << "\n";
+      return false;
+    }
+    return true;
+  }
+  void row(const State& s) {
+    if (!writer_ || !error_.empty()) return;
+    try {
+      writer_->write(s.t, s.q, s.v);
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+  }
+  // Writes the .pvd; false (the message printed) when a file could not be written.
+  bool finish(bool quiet) {
+    if (!writer_) return true;
+    try {
+      if (error_.empty()) writer_->finish();
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+    if (!error_.empty()) {
+      std::cerr << "flexmbd run: --vtk: " << error_ << "\n";
+      return false;
+    }
+    if (!quiet)
+      std::cerr << writer_->rows() << " ParaView files (" << writer_->bytes() << " bytes) and "
+                << writer_->pvdPath() << " written\n";
+    return true;
+  }
+
+ private:
+  std::unique_ptr<io::VtkScene> scene_;
+  std::unique_ptr<io::VtkSeriesWriter> writer_;
+  std::string error_;
+};
+
 }  // namespace
 
 const std::string& optionValue(const std::vector<std::string>& args, size_t& i) {
@@ -122,7 +171,7 @@ double positiveNumber(const std::string& option, const std::string& text) {
 }
 
 int run(const std::vector<std::string>& args) {
-  std::string file, out, summary_file;
+  std::string file, out, summary_file, vtk_dir;
   bool quiet = false;
   std::vector<std::pair<std::string, std::string>> sets;
   SizeLimits limits;  // the default; --max-model-gb accepts larger models
@@ -132,6 +181,7 @@ int run(const std::vector<std::string>& args) {
     const std::string& a = args[i];
     if (a == "--out") out = value(i);
     else if (a == "--summary") summary_file = value(i);
+    else if (a == "--vtk") vtk_dir = value(i);
     else if (a == "--quiet") quiet = true;
     else if (a == "--t-end") sets.emplace_back("solver.t_end", value(i));
     else if (a == "--integrator") sets.emplace_back("solver.integrator", value(i));
@@ -153,6 +203,9 @@ int run(const std::vector<std::string>& args) {
                                         jsonString(m.problem) + "}\n");
     return 2;
   }
+  // The ParaView folder first: a bad one leaves every other output untouched.
+  VtkOutput vtk;
+  if (!vtk_dir.empty() && !vtk.open(vtk_dir, file, m.model)) return 1;
 
   // Output: the file named by --out, else standard output. With --summary, both files are
   // written through FILE.part and a rename, the summary last: a task killed half-way leaves
@@ -185,17 +238,19 @@ int run(const std::vector<std::string>& args) {
   const RunResult r = m.sim->run(
       [&](double t, const std::vector<double>& v) {
         csv.row(t, v.data(), v.size());
+        vtk.row(m.sim->state());
         ++rows;
       },
       progress);
   csv.flush();  // the writer flushes rows in batches: all of them are in the file from here
+  const bool vtk_ok = vtk.finish(quiet);
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
   for (const auto& w : r.warnings)
     if (!quiet) std::cerr << "warning: " << w << "\n";
   if (r.status != "ok") std::cerr << "flexmbd run: simulation failed " << r.error << "\n";
   if (!quiet) std::cerr << rows << " rows written to " << (out.empty() ? "stdout" : out) << "\n";
   std::cerr << summary(r) << std::endl;
-  const int code = r.status == "ok" ? 0 : 3;
+  const int code = r.status != "ok" ? 3 : vtk_ok ? 0 : 1;
   if (!summary_file.empty()) {
     fout.close();
     std::error_code ec;

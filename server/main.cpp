@@ -1,6 +1,7 @@
 // flexmbd: the command line (interfaces.md section 2).
 //   flexmbd run MODEL.json [--out FILE.csv] [--set PATH=VALUE]... [--t-end T]
 //               [--integrator NAME] [--step H] [--rtol R] [--max-model-gb G] [--quiet]
+//               [--vtk DIR] (ParaView files of every row: docs/paraview.md)
 //   flexmbd check MODEL.json
 //   flexmbd modes MODEL.json BODY
 //   flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H,...] [--formulation BODY=F,...]
@@ -22,6 +23,7 @@ void usage() {
   std::cerr << "usage:\n"
                "  flexmbd run MODEL.json [--out FILE.csv] [--set PATH=VALUE]... [--t-end T]\n"
                "              [--integrator NAME] [--step H] [--rtol R] [--max-model-gb G] [--quiet]\n"
+               "              [--vtk DIR]\n"
                "  flexmbd check MODEL.json\n"
                "  flexmbd modes MODEL.json BODY\n"
                "  flexmbd tradeoff MODEL.json [--integrators A,B] [--steps H1,H2|none] [--rtols R1,R2]\n"

@@ -3,11 +3,13 @@
 #include "io/model_io.h"
 #include "io/model_schema.h"
 #include "io/tradeoff_plan_io.h"
+#include "io/vtk_writer.h"
 #include "model_loader.h"
 #include "simulation.h"
 #include "tradeoff_jobs.h"
 #include "batch.h"
 #include "rest.h"
+#include "vtk_archive.h"
 
 #include <httplib.h>
 
@@ -425,6 +427,32 @@ void RestServer::Impl::runRoutes() {
       out[names[c]] = std::move(col);
     }
     reply(res, 200, out);
+  });
+  // The ParaView files of a finished run: a tar of NAME.pvd and its .vtu files, made one file
+  // at a time as it is sent (vtk_archive.h).
+  http.Get(R"(/api/runs/([^/]+)/vtk)", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto run = runs.find(req.matches[1]);
+    if (!run) return error(res, 404, "no run '" + std::string(req.matches[1]) + "'");
+    std::shared_ptr<const spec::Model> spec;
+    std::vector<Frame> frames;
+    std::string why;
+    if (!run->paraviewInput(spec, frames, why)) return error(res, 409, why);
+    const std::string stem = io::vtkStem(run->model().empty() ? spec->name : run->model());
+    auto archive = std::make_shared<VtkArchive>(*spec, std::move(frames), stem);
+    res.set_header("Content-Disposition",
+                   "attachment; filename=\"" + stem + "-" + run->id() + "-vtk.tar\"");
+    res.set_chunked_content_provider("application/x-tar", [archive](size_t, httplib::DataSink& sink) {
+      std::string piece;
+      try {
+        if (!archive->next(piece)) {
+          sink.done();
+          return true;
+        }
+      } catch (const std::exception&) {
+        return false;  // the connection is closed: the client sees a short archive
+      }
+      return sink.write(piece.data(), piece.size());
+    });
   });
 }
 

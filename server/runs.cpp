@@ -95,6 +95,31 @@ bool Run::latestFrame(Frame& out) const {
   return true;
 }
 
+bool Run::paraviewInput(std::shared_ptr<const spec::Model>& spec, std::vector<Frame>& frames,
+                        std::string& why) const {
+  const JobStatus state = this->state();
+  std::lock_guard<std::mutex> lock(m_);
+  const std::string run = "run " + st_.id;
+  const std::size_t rows = rows_.size() / (columns_.size() + 1);
+  if (!isFinal(state))
+    why = run + " is " + toString(state) + ": ParaView files need a finished run";
+  else if (rows == 0)
+    why = run + " has no rows";
+  else if (!spec_ || (frames_.empty() && frame_bytes_ == 0 && !st_.frames_truncated))
+    why = run + " has no recorded frames (recovered after a restart, run by another "
+                "executor, or forgotten to make room)";
+  else if (st_.frames_truncated)
+    why = run + " reached the recording limit: its later frames were not kept";
+  else if (frames_.size() < rows)
+    why = run + " no longer keeps all its frames";
+  else
+    why.clear();
+  if (!why.empty()) return false;
+  spec = spec_;
+  frames = frames_;
+  return true;
+}
+
 std::size_t Run::bytes() const {
   std::lock_guard<std::mutex> lock(m_);
   return rows_.size() * sizeof(double) + frame_bytes_;
@@ -150,7 +175,10 @@ JobStatus Run::execute(const std::atomic<bool>& cancel) {
   std::uint32_t index = 0;
   auto onRow = [&](double t, const std::vector<double>& values) {
     encodeFrame(index, t, sim->state().q, bytes);
-    Frame f{t, index++, std::make_shared<const std::string>(bytes)};
+    const Eigen::VectorXd& v = sim->state().v;
+    Frame f{t, index++, std::make_shared<const std::string>(bytes),
+            std::make_shared<const std::vector<float>>(v.data(), v.data() + v.size())};
+    const std::size_t size = f.bytes->size() + 4 * f.v->size();
     {
       std::lock_guard<std::mutex> lock(m_);
       rows_.push_back(t);
@@ -159,8 +187,8 @@ JobStatus Run::execute(const std::atomic<bool>& cancel) {
       st_.steps = h > 0 ? std::lround(t / h) : 0;
       st_.cpu_s = threadCpuSeconds() - cpu0;
       latest_ = f;
-      if (frame_bytes_ + f.bytes->size() <= max_frame_bytes_) {
-        frame_bytes_ += f.bytes->size();
+      if (frame_bytes_ + size <= max_frame_bytes_) {
+        frame_bytes_ += size;
         frames_.push_back(std::move(f));
       } else {
         st_.frames_truncated = true;
@@ -314,6 +342,7 @@ std::shared_ptr<Run> RunManager::prepare(LoadedModel loaded, const std::string& 
   run->st_.id = run->id();
   run->st_.model = run->model_;
   run->st_.t_end = so.analysis == "static" ? 1.0 : so.t_end;
+  run->spec_ = std::make_shared<const spec::Model>(model);
   run->sim_ = std::move(sim);
   if (task_base_dir) run->task_model_ = taskModelText(model, *task_base_dir);
   if (results_) run->on_change_ = [this](const Run& r) { persist(r); };

@@ -40,7 +40,8 @@ struct RunLimits {
   std::size_t max_kept = 512;              // finished runs kept (oldest forgotten first)
   std::size_t max_batches_kept = 64;
   std::size_t max_result_values = 8 << 20; // sensor values (t included) per run: refused above
-  std::size_t max_frame_bytes = 64 << 20;  // recorded frames per run: later frames live only
+  // Recorded frames per run, with their velocities (for ParaView files): later frames live only.
+  std::size_t max_frame_bytes = 64 << 20;
   std::size_t max_kept_bytes = std::size_t(1) << 30;  // results + frames of finished runs kept
   // Per run, s (0 = none): a run over either ends `failed` with the limit as its error, its
   // rows kept. Counted from the run's start on its worker (CPU: that worker thread's time).
@@ -68,6 +69,8 @@ struct Frame {
   double t = 0.0;
   std::uint32_t index = 0;
   std::shared_ptr<const std::string> bytes;
+  // v at the frame's time, float32 like q (recorded frames; the ParaView files' velocities).
+  std::shared_ptr<const std::vector<float>> v;
 };
 
 // A run: one job of the queue (id(), state(), finished(), cancel() are the Job's).
@@ -93,6 +96,13 @@ class Run final : public Job {
   bool latestFrame(Frame& out) const;
   // Grows with every new frame and status change (stream clients poll it).
   std::uint64_t version() const { return version_.load(); }
+
+  // What the ParaView files of a finished run need (rest.cpp, GET /api/runs/{id}/vtk): its
+  // spec and every recorded frame. False with why when it has none to give: not finished, or
+  // its frames not all kept (the recording limit, forgotten, recovered after a restart, run by
+  // another executor).
+  bool paraviewInput(std::shared_ptr<const spec::Model>& spec, std::vector<Frame>& frames,
+                     std::string& why) const;
 
   // Memory held by its results and recorded frames (bytes).
   std::size_t bytes() const override;
@@ -128,6 +138,7 @@ class Run final : public Job {
   std::size_t max_frame_bytes_ = 0;
   double max_wall_s_ = 0.0, max_cpu_s_ = 0.0;  // RunLimits::max_run_wall_s, max_run_cpu_s
   std::unique_ptr<Simulation> sim_;  // released when the run ends
+  std::shared_ptr<const spec::Model> spec_;  // what it ran (none for a recovered run)
   std::atomic<std::uint64_t> version_{0};
   std::atomic<bool> started_{false};
   std::function<void(const Run&)> on_change_;  // after every change of state (the record)

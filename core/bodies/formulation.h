@@ -30,6 +30,8 @@ struct MarkerSpec {
   Mat3 R_W = Mat3::Identity();      // frame axes (columns) in world at t = 0
   double s = -1;                    // beams: fraction of length (or -1)
   double u = -1, v = -1;            // plates: fractions (or -1)
+  int node = -1;                    // a node of the body's display mesh (Drawing::node_points),
+                                    // for bodies that have one (modal); or -1
 };
 
 // What a kinematic query is about: the marker's position, or one of its frame axes.

@@ -351,6 +351,12 @@ MarkerSpec resolvePoint(const spec::Model& model, const spec::PointRef& p, const
 
 std::shared_ptr<const Model> compileSystem(const spec::Model& model,
                                            std::vector<spec::Issue>& errors) {
+  return compileSystem(model, errors, MarkerHook());
+}
+
+std::shared_ptr<const Model> compileSystem(const spec::Model& model,
+                                           std::vector<spec::Issue>& errors,
+                                           const MarkerHook& hook) {
   Builder s;
   s.bodies.push_back(std::make_unique<Ground>());
   const size_t before = errors.size();
@@ -388,6 +394,10 @@ std::shared_ptr<const Model> compileSystem(const spec::Model& model,
     const bool point = sp.type == T::Position || sp.type == T::Velocity;
     out->sensor_marker.push_back(point ? addPointMarker(s, model, sp.at, body) : -1);
   }
+  // The caller's markers: body 0 is the ground, the others follow the spec's order.
+  if (hook)
+    for (size_t i = 0; i < s.bodies.size(); ++i)
+      hook(i == 0 ? nullptr : &model.bodies[i - 1], *s.bodies[i]);
   freeze(s, *out);
   return out;
 }

@@ -16,6 +16,7 @@
 
 #include "io/csv.h"
 #include "support/fixture.h"
+#include "support/vtk_check.h"
 
 // Last: glibc's <resolv.h>, pulled in by httplib, breaks Eigen headers included after it.
 #include <httplib.h>
@@ -194,6 +195,35 @@ TEST(Cli, WithASummaryFileBothOutputsAppearWholeTheSummaryLast) {
   EXPECT_EQ(invalid.code, 2);
   EXPECT_NE(slurp(summary).find("\"status\":\"invalid\""), std::string::npos) << slurp(summary);
   EXPECT_EQ(runCli("run " + kModels + "/pendulum.json --summary " + summary).code, 1);  // needs --out
+}
+
+TEST(Cli, RunWithVtkWritesAParaViewSeriesThatMatchesTheSensors) {
+  // docs/paraview.md: one .vtu per CSV row and MODEL.pvd, read back by Debian's VTK; the ANCF
+  // beam's midpoint against the `mid` sensor (positions written exactly: 1e-9 m).
+  const std::string dir = tempPath("vtk_ancf"), csv = tempPath("vtk_ancf.csv");
+  std::filesystem::remove_all(dir);
+  const std::string model = kModels + "/seed-modal-beam-ancf.json";
+  const Result r = runCli("run " + model + " --t-end 0.02 --out " + csv + " --vtk " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("21 ParaView files ("), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/seed-modal-beam-ancf_000020.vtu"));
+  const LoadedModel m = loadModel(io::readFile(model), kModels, {}, Compile::No);
+  const test::VtkChecked c = test::checkVtk(dir + "/seed-modal-beam-ancf.pvd " + csv +
+                                            test::sensorArg("--point", m.spec, "mid") +
+                                            " --tol 1e-9 --zero-at-start --meshio");
+  EXPECT_EQ(c.code, 0) << c.out;
+}
+
+TEST(Cli, RunWithAVtkFolderThatCannotBeMadeExitsOneAndWritesNothing) {
+  // A file where the folder should be: the I/O error's exit status, before the CSV is opened.
+  const std::string file = writeTemp("vtk_not_a_folder", "x"), csv = tempPath("vtk_none.csv");
+  std::remove(csv.c_str());
+  const Result r = runCli("run " + kModels + "/pendulum.json --t-end 0.01 --out " + csv +
+                          " --vtk " + file + "/sub");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--vtk " + file + "/sub: cannot make the folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  EXPECT_EQ(runCli("run " + kModels + "/pendulum.json --vtk").code, 1);  // needs DIR
 }
 
 TEST(Cli, UsageErrorsExitOne) {

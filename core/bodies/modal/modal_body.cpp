@@ -81,7 +81,12 @@ void ModalBody::initialState(RefVec q, RefVec v) const {
 int ModalBody::addMarker(const MarkerSpec& spec) {
   const Mat3 A0 = euler::A(data_.p0);
   ModalPoint pt;
-  if (spec.s >= 0 || spec.u >= 0) {
+  if (spec.node >= 0) {  // an FE node, with its own mode shapes
+    if (spec.node >= static_cast<int>(data_.basis.nodes.size()))
+      throw std::invalid_argument("modal body '" + name() + "' has no node " +
+                                  std::to_string(spec.node));
+    pt = data_.basis.nodes[spec.node];
+  } else if (spec.s >= 0 || spec.u >= 0) {
     pt = data_.basis.at(spec.s >= 0 ? spec.s : spec.u, spec.v);
   } else {  // a point of the floating frame itself
     pt.u0 = A0.transpose() * (spec.p_W - data_.r0);
