@@ -37,9 +37,13 @@ TEST(Runs, ARunRecordsOneFramePerRowAndItsBytes) {
   EXPECT_EQ(st.status, "done");
   EXPECT_EQ(st.rows, 101u);
   EXPECT_EQ(st.frames, 101u);
-  // 101 rows of t + 7 columns, and 101 frames of 7 coordinates (44 bytes).
-  EXPECT_EQ(r->bytes(), 101 * 8 * sizeof(double) + 101 * 44u);
   Frame f;
+  // 101 rows of t + 7 columns, and 101 frames of 7 coordinates (44 bytes) with their 7
+  // velocities (float32: 28 bytes).
+  EXPECT_EQ(r->bytes(), 101 * 8 * sizeof(double) + 101 * (44u + 28u));
+  ASSERT_TRUE(r->frame(0, f));
+  ASSERT_TRUE(f.v);
+  EXPECT_EQ(f.v->size(), 7u);
   ASSERT_TRUE(r->frame(100, f));
   EXPECT_DOUBLE_EQ(f.t, 0.1);
   EXPECT_EQ(f.index, 100u);
@@ -66,10 +70,11 @@ TEST(Runs, FinishedRunsAreForgottenPastTheCountAndMemoryLimitsOldestFirst) {
   EXPECT_EQ(runs[0]->lastRow().size(), 8u);
   EXPECT_EQ(runs[0]->frameCount(), 0u);
 
-  // Memory: one run holds 101 * 64 + 101 * 44 = 10908 bytes; a budget of 25000 keeps two.
+  // Memory: one run holds 101 * 64 + 101 * (44 + 28) = 13736 bytes; a budget of 30000 keeps
+  // two.
   RunLimits tight;
   tight.workers = 1;
-  tight.max_kept_bytes = 25000;
+  tight.max_kept_bytes = 30000;
   RunManager small(tight);
   std::vector<std::shared_ptr<server::Run>> more;
   for (int i = 0; i < 4; ++i) {
