@@ -106,7 +106,7 @@ TEST(VtkWriter, TheCheckerFailsOnAWrongComparison) {
   const test::VtkChecked c =
       checkVtk(dir + "/run.pvd " + dir + "/run.csv" + sensorArg("--velocity", m, "tip"));
   EXPECT_EQ(c.code, 1) << c.out;
-  EXPECT_NE(c.out.find("tip.v: largest difference"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("tip velocity: largest difference"), std::string::npos) << c.out;
 }
 
 constexpr const char* kSpinningBox = R"({

@@ -107,7 +107,8 @@ def main():
         fail.append("a .pvd time differs from its CSV row's t")
     checks = [(s, b, [float(x) for x in xyz], "x") for s, b, *xyz in a.point]
     checks += [(s, b, [float(x) for x in xyz], "v") for s, b, *xyz in a.velocity]
-    worst = {f"{s}.{kind}": 0.0 for s, _, _, kind in checks}
+    label = lambda s, kind: f"{s} {'position' if kind == 'x' else 'velocity'}"
+    worst = {label(s, kind): 0.0 for s, _, _, kind in checks}
     start = 0.0
     points = None
     for n, ((t, path), row) in enumerate(zip(series, rows)):
@@ -133,7 +134,7 @@ def main():
                 raise SystemExit(f"no column of sensor {s} in the CSV")
             value = f["x"][i] if kind == "x" else f["v"][i]
             err = max(abs(value[k] - row[c]) for k, c in cols)
-            worst[f"{s}.{kind}"] = max(worst[f"{s}.{kind}"], err)
+            worst[label(s, kind)] = max(worst[label(s, kind)], err)
     for key, err in worst.items():
         if not err <= a.tol:
             fail.append(f"{key}: largest difference from the sensor {err} > {a.tol}")
