@@ -1,5 +1,6 @@
 #include "io/vtk_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -261,7 +262,9 @@ VtkScene::VtkScene(const spec::Model& model, const VtkSceneOptions& options) {
   VecX q0, v0;
   initialState(*model_, q0, v0);
   reference_.resize(points_.size());
-  for (size_t i = 0; i < points_.size(); ++i) position(points_[i], q0, v0, reference_[i], nullptr);
+  Scratch s = scratch();
+  for (size_t i = 0; i < points_.size(); ++i)
+    position(points_[i], q0, v0, s, reference_[i], nullptr);
 }
 
 void VtkScene::addCell(VtkCell type, int body, int joint, const std::vector<int>& points) {
@@ -272,16 +275,24 @@ void VtkScene::addCell(VtkCell type, int body, int joint, const std::vector<int>
   offsets_.push_back(static_cast<long>(connectivity_.size()));
 }
 
-void VtkScene::position(const Point& p, const VecX& q, const VecX& v, Vec3& x, Vec3* xdot) const {
+VtkScene::Scratch VtkScene::scratch() const {
+  int n = 0;
+  for (const Point& p : points_)
+    n = std::max(n, static_cast<int>(model_->bodies[p.body]->markerCoordinates(p.marker).size()));
+  return {MatX::Zero(3, n), MatX::Zero(3, n), VecX::Zero(n)};
+}
+
+void VtkScene::position(const Point& p, const VecX& q, const VecX& v, Scratch& s, Vec3& x,
+                        Vec3* xdot) const {
   const Body& b = *model_->bodies[p.body];
   const auto qb = q.segment(b.offset(), b.size());
   const auto vb = v.segment(b.offset(), b.size());
   const std::vector<int>& deps = b.markerCoordinates(p.marker);
   const int n = static_cast<int>(deps.size());
-  MatX J = MatX::Zero(3, n), Jv = MatX::Zero(3, n);
-  b.kinematics(Quantity::Position, p.marker, qb, vb, x, J, Jv);
+  auto J = s.J.leftCols(n);
+  b.kinematics(Quantity::Position, p.marker, qb, vb, x, J, s.Jv.leftCols(n));
   if (!xdot) return;
-  VecX vm(n);
+  auto vm = s.vm.head(n);
   gather(vb, deps, vm);
   *xdot = J * vm;
 }
@@ -295,8 +306,9 @@ void VtkScene::evaluate(const VecX& q, const VecX& v, VtkPointValues& out) const
   out.position.resize(n);
   out.displacement.resize(n);
   out.velocity.resize(n);
+  Scratch s = scratch();
   for (size_t i = 0; i < n; ++i) {
-    position(points_[i], q, v, out.position[i], &out.velocity[i]);
+    position(points_[i], q, v, s, out.position[i], &out.velocity[i]);
     out.displacement[i] = out.position[i] - reference_[i];
   }
 }

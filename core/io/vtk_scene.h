@@ -71,7 +71,14 @@ class VtkScene {
   struct Builder;
 
   void addCell(VtkCell type, int body, int joint, const std::vector<int>& points);
-  void position(const Point& p, const VecX& q, const VecX& v, Vec3& x, Vec3* xdot) const;
+  // Scratch of the kinematics: J and Jv (3 x the most coordinates a point depends on), v's.
+  struct Scratch {
+    MatX J, Jv;
+    VecX vm;
+  };
+  Scratch scratch() const;
+  void position(const Point& p, const VecX& q, const VecX& v, Scratch& s, Vec3& x,
+                Vec3* xdot) const;
 
   std::shared_ptr<const Model> model_;
   std::vector<Point> points_;
