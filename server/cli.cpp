@@ -112,10 +112,11 @@ class VtkOutput {
     }
     return true;
   }
-  void row(const State& s) {
+  // A row at time t (a static analysis: the load factor) of the state s.
+  void row(double t, const State& s) {
     if (!writer_ || !error_.empty()) return;
     try {
-      writer_->write(s.t, s.q, s.v);
+      writer_->write(t, s.q, s.v);
     } catch (const std::exception& e) {
       error_ = e.what();
     }
@@ -238,7 +239,7 @@ int run(const std::vector<std::string>& args) {
   const RunResult r = m.sim->run(
       [&](double t, const std::vector<double>& v) {
         csv.row(t, v.data(), v.size());
-        vtk.row(m.sim->state());
+        vtk.row(t, m.sim->state());
         ++rows;
       },
       progress);

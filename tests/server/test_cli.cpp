@@ -214,6 +214,21 @@ TEST(Cli, RunWithVtkWritesAParaViewSeriesThatMatchesTheSensors) {
   EXPECT_EQ(c.code, 0) << c.out;
 }
 
+TEST(Cli, AStaticAnalysisWritesOneVtkFilePerLoadStepAtItsLoadFactor) {
+  // The static cantilever: 10 load steps, the .pvd's times the CSV's t (the load factor), the
+  // tip against its sensor.
+  const std::string dir = tempPath("vtk_static"), csv = tempPath("vtk_static.csv");
+  std::filesystem::remove_all(dir);
+  const std::string model = kModels + "/static-cantilever.json";
+  const Result r = runCli("run " + model + " --out " + csv + " --vtk " + dir + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const LoadedModel m = loadModel(io::readFile(model), kModels, {}, Compile::No);
+  const test::VtkChecked c = test::checkVtk(dir + "/static-cantilever.pvd " + csv +
+                                            test::sensorArg("--point", m.spec, "tip") + " --tol 1e-9");
+  EXPECT_EQ(c.code, 0) << c.out;
+  EXPECT_NE(c.out.find("\"files\": 10,"), std::string::npos) << c.out;
+}
+
 TEST(Cli, RunWithAVtkFolderThatCannotBeMadeExitsOneAndWritesNothing) {
   // A file where the folder should be: the I/O error's exit status, before the CSV is opened.
   const std::string file = writeTemp("vtk_not_a_folder", "x"), csv = tempPath("vtk_none.csv");
