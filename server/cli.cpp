@@ -171,34 +171,50 @@ double positiveNumber(const std::string& option, const std::string& text) {
   return v;
 }
 
-int run(const std::vector<std::string>& args) {
+namespace {
+
+// The options of `flexmbd run` (cli.h); throws UsageError.
+struct RunOptions {
   std::string file, out, summary_file, vtk_dir;
   bool quiet = false;
   std::vector<std::pair<std::string, std::string>> sets;
   SizeLimits limits;  // the default; --max-model-gb accepts larger models
-  limits.raise_with = "run --max-model-gb";
+};
+
+RunOptions runOptions(const std::vector<std::string>& args) {
+  RunOptions o;
+  o.limits.raise_with = "run --max-model-gb";
   auto value = [&](size_t& i) { return optionValue(args, i); };
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--out") out = value(i);
-    else if (a == "--summary") summary_file = value(i);
-    else if (a == "--vtk") vtk_dir = value(i);
-    else if (a == "--quiet") quiet = true;
-    else if (a == "--t-end") sets.emplace_back("solver.t_end", value(i));
-    else if (a == "--integrator") sets.emplace_back("solver.integrator", value(i));
-    else if (a == "--step") sets.emplace_back("solver.step", value(i));
-    else if (a == "--rtol") sets.emplace_back("solver.rtol", value(i));
-    else if (a == "--set") sets.push_back(setOption(value(i)));
-    else if (a == "--max-model-gb") limits.max_bytes = 1e9 * positiveNumber(a, value(i));
+    if (a == "--out") o.out = value(i);
+    else if (a == "--summary") o.summary_file = value(i);
+    else if (a == "--vtk") o.vtk_dir = value(i);
+    else if (a == "--quiet") o.quiet = true;
+    else if (a == "--t-end") o.sets.emplace_back("solver.t_end", value(i));
+    else if (a == "--integrator") o.sets.emplace_back("solver.integrator", value(i));
+    else if (a == "--step") o.sets.emplace_back("solver.step", value(i));
+    else if (a == "--rtol") o.sets.emplace_back("solver.rtol", value(i));
+    else if (a == "--set") o.sets.push_back(setOption(value(i)));
+    else if (a == "--max-model-gb") o.limits.max_bytes = 1e9 * positiveNumber(a, value(i));
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option " + a);
-    else if (file.empty()) file = a;
+    else if (o.file.empty()) o.file = a;
     else throw UsageError("unexpected argument " + a);
   }
-  if (file.empty()) throw UsageError("missing MODEL.json");
+  if (o.file.empty()) throw UsageError("missing MODEL.json");
+  return o;
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args) {
+  const RunOptions o = runOptions(args);
+  const std::string &file = o.file, &out = o.out, &summary_file = o.summary_file;
+  const bool quiet = o.quiet;
 
   if (!summary_file.empty() && out.empty()) throw UsageError("--summary needs --out");
   Loaded m;
-  if (!load(file, sets, m, limits)) {
+  if (!load(file, o.sets, m, o.limits)) {
     if (!summary_file.empty())
       server::writeThroughPart(summary_file, "{\"status\":\"invalid\",\"exit_code\":2,\"error\":" +
                                         jsonString(m.problem) + "}\n");
@@ -206,7 +222,7 @@ int run(const std::vector<std::string>& args) {
   }
   // The ParaView folder first: a bad one leaves every other output untouched.
   VtkOutput vtk;
-  if (!vtk_dir.empty() && !vtk.open(vtk_dir, file, m.model)) return 1;
+  if (!o.vtk_dir.empty() && !vtk.open(o.vtk_dir, file, m.model)) return 1;
 
   // Output: the file named by --out, else standard output. With --summary, both files are
   // written through FILE.part and a rename, the summary last: a task killed half-way leaves
