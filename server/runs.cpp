@@ -134,6 +134,7 @@ void Run::release() {
   frames_.shrink_to_fit();
   frame_bytes_ = 0;
   latest_ = Frame{};
+  spec_.reset();  // (its modes files' matrices too)
 }
 
 JobStatus Run::absorb(const TaskOutcome& o) {

@@ -106,7 +106,8 @@ class Run final : public Job {
 
   // Memory held by its results and recorded frames (bytes).
   std::size_t bytes() const override;
-  // Frees the results and frames of a forgotten run but its last row (batch tables show it).
+  // Frees the results, frames and spec of a forgotten run but its last row (batch tables show
+  // it).
   void release() override;
 
   // What the results folder keeps: `marker` (status and scene, when it starts), `all` (and

@@ -1,7 +1,8 @@
 // GET /api/runs/{id}/vtk against a real server on loopback (docs/server.md): a finished run's
 // ParaView files as a POSIX tar, unpacked by GNU tar and read back by Debian's VTK
-// (tests/io/vtk_check.py) against the run's own CSV; 404 and 409 with a message otherwise; and
-// the ustar header against the format (POSIX.1-1988 ustar: fields, octal, checksum).
+// (tests/io/vtk_check.py) against the run's own CSV; 404 and 409 with a message otherwise (not
+// ended, past the recording limit, recovered after a restart); and the ustar header against the
+// format (POSIX.1-1988 ustar: fields, octal, checksum).
 // Eigen first: glibc's <resolv.h>, pulled in by asio and httplib, breaks it (DEVELOPERS.md).
 #include "io/model_files.h"
 #include "model_loader.h"
@@ -78,7 +79,7 @@ TEST(RestVtk, AFinishedRunGivesItsParaViewFilesAsATarThatTheVtkReaderReads) {
   EXPECT_EQ(check.code, 0) << check.out;
 }
 
-TEST(RestVtk, UnknownUnfinishedAndUnrecordedRunsGet404And409WithAMessage) {
+TEST(RestVtk, AnUnknownRunGets404ARunningOne409AndACancelledOneItsFramesSoFar) {
   ServerOptions o;
   o.runs.workers = 1;
   LiveServer s(o);
@@ -116,6 +117,29 @@ TEST(RestVtk, ARunPastTheRecordingLimitGets409) {
   const auto r = c.Get(("/api/runs/" + id + "/vtk").c_str());
   EXPECT_EQ(r->status, 409);
   EXPECT_NE(json::parse(r->body)["error"].get<std::string>().find("recording limit"),
+            std::string::npos)
+      << r->body;
+}
+
+TEST(RestVtk, ARunRecoveredAfterARestartGets409) {
+  // A results folder keeps a run's rows, not its frames (docs/server.md).
+  ServerOptions o;
+  o.results = ::testing::TempDir() + "/vtk_results_" + std::to_string(getpid());
+  std::filesystem::remove_all(o.results);
+  std::string id;
+  {
+    LiveServer s(o);
+    s.writeModel("pend", testing::pendulum());
+    httplib::Client c("127.0.0.1", s.port);
+    id = start(c, {{"model", "pend"}, {"set", {{"solver.t_end", 0.02}}}});
+    ASSERT_EQ(waitEnd(c, id)["status"], "done");
+    EXPECT_EQ(c.Get(("/api/runs/" + id + "/vtk").c_str())->status, 200);
+  }
+  LiveServer again(o);
+  httplib::Client c("127.0.0.1", again.port);
+  const auto r = c.Get(("/api/runs/" + id + "/vtk").c_str());
+  EXPECT_EQ(r->status, 409);
+  EXPECT_NE(json::parse(r->body)["error"].get<std::string>().find("no recorded frames"),
             std::string::npos)
       << r->body;
 }
