@@ -70,7 +70,7 @@ struct VtkScene::Builder {
     scene.point_body_.push_back(b);
     return static_cast<int>(scene.points_.size()) - 1;
   }
-  // Points at s = j / count along a beam, j = 0 .. count, as one polyline.
+  // Points at s = j / count along a beam, j = 0 .. count, joined by segments.
   void beamLine(Body& body, int b, const spec::Body& sb, int count) {
     std::vector<int> line;
     for (int j = 0; j <= count; ++j) {
@@ -79,7 +79,7 @@ struct VtkScene::Builder {
       m.p_W = specVec(sb.from) + m.s * (specVec(sb.to) - specVec(sb.from));
       line.push_back(point(body, b, m));
     }
-    scene.addCell(VtkCell::PolyLine, b, -1, line);
+    lines(b, line);
   }
   // A grid of (nu + 1) x (nv + 1) points over a plate (u fastest), as nu x nv quads.
   void plateGrid(Body& body, int b, const spec::Body& sb, int nu, int nv) {
@@ -102,6 +102,11 @@ struct VtkScene::Builder {
         scene.addCell(VtkCell::Quad, b, -1, {grid[k], grid[k + 1], grid[k + 1 + nu], grid[k + nu]});
       }
   }
+  // Segments between consecutive points.
+  void lines(int b, const std::vector<int>& points) {
+    for (size_t k = 0; k + 1 < points.size(); ++k)
+      scene.addCell(VtkCell::Line, b, -1, {points[k], points[k + 1]});
+  }
   void modalMesh(Body& body, int b, const Drawing& d, const Vec3& r0, const Mat3& A0);
   void rigid(Body& body, int b, const spec::Body& sb, const Vec3& r0, const Mat3& A0);
   void box(Body& body, int b, const Vec3& size, const Vec3& r0, const Mat3& A0);
@@ -110,7 +115,7 @@ struct VtkScene::Builder {
   void operator()(const spec::Body* sb, Body& body);
 };
 
-// The FE nodes with their modes: a polyline in the drawing's order along a beam, quads on a
+// The FE nodes with their modes: segments in the drawing's order along a beam, quads on a
 // plate's grid, vertices for any other mesh.
 void VtkScene::Builder::modalMesh(Body& body, int b, const Drawing& d, const Vec3& r0,
                                   const Mat3& A0) {
@@ -123,7 +128,7 @@ void VtkScene::Builder::modalMesh(Body& body, int b, const Drawing& d, const Vec
   if (d.line) {
     std::vector<int> line;
     for (int i : *d.line) line.push_back(nodes[i]);
-    scene.addCell(VtkCell::PolyLine, b, -1, line);
+    lines(b, line);
   } else if (d.grid) {
     quads(b, nodes, (*d.grid)[0], (*d.grid)[1]);
   } else {
@@ -175,14 +180,18 @@ void VtkScene::Builder::sphere(Body& body, int b, double radius, const Vec3& r0,
     }
   }
   const int north = point(body, b, framePoint(r0, A0, Vec3(0, 0, radius)));
-  for (int k = 0; k < n; ++k) {
-    const int k1 = (k + 1) % n;
-    scene.addCell(VtkCell::Triangle, b, -1, {south, ring[0][k1], ring[0][k]});
-    for (int j = 0; j + 1 < rings; ++j)
+  // By type, so that a reader grouping cells by type (meshio) gets three blocks.
+  for (int k = 0; k < n; ++k)
+    scene.addCell(VtkCell::Triangle, b, -1, {south, ring[0][(k + 1) % n], ring[0][k]});
+  for (int j = 0; j + 1 < rings; ++j)
+    for (int k = 0; k < n; ++k) {
+      const int k1 = (k + 1) % n;
       scene.addCell(VtkCell::Quad, b, -1,
                     {ring[j][k], ring[j][k1], ring[j + 1][k1], ring[j + 1][k]});
-    scene.addCell(VtkCell::Triangle, b, -1, {ring[rings - 1][k], ring[rings - 1][k1], north});
-  }
+    }
+  for (int k = 0; k < n; ++k)
+    scene.addCell(VtkCell::Triangle, b, -1,
+                  {ring[rings - 1][k], ring[rings - 1][(k + 1) % n], north});
 }
 
 // A rigid body: its centre of mass (a vertex), and a beam's axis, a plate's rectangle, the
@@ -195,7 +204,7 @@ void VtkScene::Builder::rigid(Body& body, int b, const spec::Body& sb, const Vec
     MarkerSpec from, to;
     from.p_W = specVec(sb.from);
     to.p_W = specVec(sb.to);
-    scene.addCell(VtkCell::PolyLine, b, -1, {point(body, b, from), point(body, b, to)});
+    scene.addCell(VtkCell::Line, b, -1, {point(body, b, from), point(body, b, to)});
   } else if (sb.type == spec::BodyType::Plate) {
     std::vector<int> c;
     for (int k = 0; k < 4; ++k) {
@@ -213,7 +222,7 @@ void VtkScene::Builder::rigid(Body& body, int b, const spec::Body& sb, const Vec
     sphere(body, b, sb.shape.radius, r0, A0);
   } else {
     for (const MarkerSpec& m : attachments(model, sides, sb.name))
-      if ((m.p_W - r0).norm() > 0) scene.addCell(VtkCell::PolyLine, b, -1, {cm, point(body, b, m)});
+      if ((m.p_W - r0).norm() > 0) scene.addCell(VtkCell::Line, b, -1, {cm, point(body, b, m)});
   }
 }
 

@@ -2,8 +2,8 @@
 // points, and every joint's points as vertices. The points are markers on the bodies of a model
 // compiled for the purpose (model/compile.h, MarkerHook), so each position and velocity comes
 // from the body's own formulation: ANCF beams and cables sampled along each element from its
-// shape functions (a polyline), ANCF plates over each element (quads), modal bodies at their FE
-// nodes with the modes applied (a polyline along a beam, quads on a plate grid, else vertices),
+// shape functions (line segments), ANCF plates over each element (quads), modal bodies at their FE
+// nodes with the modes applied (segments along a beam, quads on a plate grid, else vertices),
 // rigid bodies as a vertex at their centre of mass and their shape's surface (box, cylinder,
 // sphere), a rigid beam's axis, a rigid plate's rectangle, or for a rigid body without a shape
 // a stick figure from its centre of mass to its joint and force points. No JSON, no files:
@@ -21,7 +21,8 @@
 namespace flexmbd::io {
 
 // VTK cell types used (vtkCellType.h).
-enum class VtkCell : std::uint8_t { Vertex = 1, PolyLine = 4, Triangle = 5, Polygon = 7, Quad = 9 };
+// Lines are segments (VTK_LINE), not polylines: meshio reads no polylines.
+enum class VtkCell : std::uint8_t { Vertex = 1, Line = 3, Triangle = 5, Polygon = 7, Quad = 9 };
 
 struct VtkSceneOptions {
   int segments_per_element = 4;  // ANCF: pieces each element is drawn in, along each direction

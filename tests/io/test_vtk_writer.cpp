@@ -86,7 +86,7 @@ TEST(VtkWriter, MixedRigidAndModalSceneMatchesPositionAndVelocitySensors) {
   const test::VtkChecked c =
       checkVtk(dir + "/run.pvd " + dir + "/run.csv" + sensorArg("--point", m, "slider") +
                sensorArg("--velocity", m, "vslider") + sensorArg("--point", m, "mid") +
-               " --tol 1e-9 --joints " + std::to_string(m.joints.size()));
+               " --tol 1e-9 --meshio --joints " + std::to_string(m.joints.size()));
   EXPECT_EQ(c.code, 0) << c.out;
 }
 
@@ -127,8 +127,8 @@ TEST(VtkScene, CountsPointsAndCellsByBody) {
   const io::VtkScene scene(sim->model());
   // box: centre + 8 corners; cable: 3 elements x 4 pieces + 1; the joint's two sides.
   EXPECT_EQ(scene.points(), 9u + 13u + 2u);
-  // box: centre vertex + 6 quads; cable: one polyline; the joint: two vertices.
-  EXPECT_EQ(scene.cells(), 7u + 1u + 2u);
+  // box: centre vertex + 6 quads; cable: 12 segments; the joint: two vertices.
+  EXPECT_EQ(scene.cells(), 7u + 12u + 2u);
   EXPECT_EQ(scene.bodyNames(), (std::vector<std::string>{"ground", "box", "rod"}));
   int joint_vertices = 0;
   for (size_t c = 0; c < scene.cells(); ++c)

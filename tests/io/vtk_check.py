@@ -95,7 +95,8 @@ def main():
     p.add_argument("--tol", type=float, default=1e-9)
     p.add_argument("--zero-at-start", action="store_true")
     p.add_argument("--joints", type=int, default=-1)
-    p.add_argument("--meshio", action="store_true", help="also read the first file with meshio")
+    p.add_argument("--meshio", action="store_true",
+                   help="also read the first file with meshio: the same points and cells")
     a = p.parse_args()
 
     series = read_pvd(a.pvd)
@@ -143,8 +144,11 @@ def main():
     if a.meshio:
         import meshio
         m = meshio.read(series[0][1])
-        if len(m.points) != len(read_vtu(series[0][1])["x"]):
+        first = read_vtu(series[0][1])
+        if len(m.points) != len(first["x"]):
             fail.append("meshio reads another number of points than VTK")
+        if sum(len(c.data) for c in m.cells) != len(first["cell_types"]):
+            fail.append("meshio reads another number of cells than VTK (a cell type it drops?)")
     print(json.dumps({"files": len(series), "points": 0 if points is None else len(f["x"]),
                       "largest_difference": worst, "first_displacement": start,
                       "problems": fail}))
