@@ -255,11 +255,15 @@ export function cornerEta(c) {
 export function adiniWeights(xi, eta, a, b) {
   const v = new Float64Array(16), wx = new Float64Array(16), wy = new Float64Array(16);
   const rz = new Float64Array(16);
-  const g = (p, r) => [
-    ((1 + p) * (1 + p) * (p - 1) * (1 + r)) / 8, // value
-    ((1 + p) * (3 * p - 1) * (1 + r)) / 8, // d/dp
-    ((1 + p) * (1 + p) * (p - 1)) / 8, // d/dr
-  ];
+  adiniWeightsInto(xi, eta, a, b, v, wx, wy, rz);
+  return { v, x: wx, y: wy, rz };
+}
+
+/**
+ * adiniWeights into given arrays of 16 (v, wx, wy, rz; every entry written): for callers that
+ * must not allocate (lod.js).
+ */
+export function adiniWeightsInto(xi, eta, a, b, v, wx, wy, rz) {
   for (let c = 0; c < 4; ++c) {
     const xs = cornerXi(c), es = cornerEta(c);
     const x0 = xi * xs, e0 = eta * es;
@@ -268,17 +272,25 @@ export function adiniWeights(xi, eta, a, b) {
     v[4 * c] = ((1 + x0) * (1 + e0) * Q) / 8;
     wx[4 * c] = (xs * ((1 + e0) * P)) / 8 / a;
     wy[4 * c] = (es * ((1 + x0) * R)) / 8 / b;
-    const [gv, gp, gq] = g(x0, e0);
+    // g(p, r) = (1 + p)^2 (p - 1) (1 + r) / 8 and its derivatives in p and r.
+    const gv = ((1 + x0) * (1 + x0) * (x0 - 1) * (1 + e0)) / 8;
+    const gp = ((1 + x0) * (3 * x0 - 1) * (1 + e0)) / 8;
+    const gq = ((1 + x0) * (1 + x0) * (x0 - 1)) / 8;
     v[4 * c + 1] = a * xs * gv;
     wx[4 * c + 1] = gp;
     wy[4 * c + 1] = (a * xs * es * gq) / b;
-    const [hv, hp, hq] = g(e0, x0);
+    const hv = ((1 + e0) * (1 + e0) * (e0 - 1) * (1 + x0)) / 8;
+    const hp = ((1 + e0) * (3 * e0 - 1) * (1 + x0)) / 8;
+    const hq = ((1 + e0) * (1 + e0) * (e0 - 1)) / 8;
     v[4 * c + 2] = b * es * hv;
     wy[4 * c + 2] = hp;
     wx[4 * c + 2] = (b * es * xs * hq) / a;
+    v[4 * c + 3] = 0;
+    wx[4 * c + 3] = 0;
+    wy[4 * c + 3] = 0;
     rz[4 * c + 3] = ((1 + xi * xs) * (1 + eta * es)) / 4;
+    rz[4 * c] = rz[4 * c + 1] = rz[4 * c + 2] = 0;
   }
-  return { v, x: wx, y: wy, rz };
 }
 
 /**

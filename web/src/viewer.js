@@ -8,6 +8,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import * as S from './shapes.js';
 import { JointMarkers, MARKER_SHARE } from './joints.js';
 import { distinctColour, jointPointsOf, sceneSize, stickFigure } from './sticks.js';
+import { CurveSampler, SurfaceSampler } from './lod.js';
 
 // Colours per formulation; one the table does not name is drawn grey.
 export const FORMULATION_COLOURS = {
@@ -16,6 +17,7 @@ export const FORMULATION_COLOURS = {
 };
 
 const RING = 10;  // vertices around a circular tube section
+const LOD_INTERVAL_MS = 200;  // the level of detail is picked again at most this often
 
 function colourOf(f) { return FORMULATION_COLOURS[f] ?? 0x777777; }
 
@@ -30,113 +32,223 @@ function halfSizes(body) {
   return { w: r, h: r, round: true };
 }
 
-// A tube with fixed topology along n centreline points: positions rewritten per frame.
+// Scratch vectors of Tube.update (no allocation per frame).
+const T_ = new THREE.Vector3(), N_ = new THREE.Vector3(), B_ = new THREE.Vector3();
+const U_ = new THREE.Vector3();
+const colour_ = new THREE.Color();
+
+// Attribute `name` of geometry g marked for upload of its first `count` floats only.
+function markUpdated(g, name, count) {
+  const attr = g.attributes[name];
+  attr.clearUpdateRanges();
+  attr.addUpdateRange(0, count);
+  attr.needsUpdate = true;
+}
+
+// The bounding sphere of the first n points of pos, into g's (for three's culling), without
+// the unused tail of the preallocated arrays.
+function boundPrefix(g, pos, n) {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  for (let i = 0; i < 3 * n; i += 3) {
+    const x = pos[i], y = pos[i + 1], z = pos[i + 2];
+    if (x < x0) x0 = x;
+    if (x > x1) x1 = x;
+    if (y < y0) y0 = y;
+    if (y > y1) y1 = y;
+    if (z < z0) z0 = z;
+    if (z > z1) z1 = z;
+  }
+  g.boundingSphere ??= new THREE.Sphere();
+  const c = g.boundingSphere.center.set((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2);
+  let r2 = 0;
+  for (let i = 0; i < 3 * n; i += 3) {
+    const dx = pos[i] - c.x, dy = pos[i + 1] - c.y, dz = pos[i + 2] - c.z;
+    r2 = Math.max(r2, dx * dx + dy * dy + dz * dz);
+  }
+  g.boundingSphere.radius = n > 0 ? Math.sqrt(r2) : 0;
+}
+
+// A tube along up to `capacity` centreline points: every array allocated once for the
+// capacity, the first n points drawn (a prefix of the index: setDrawRange), positions and
+// normals rewritten in place per frame.
 class Tube {
-  constructor(n, half, material) {
-    this.n = n;
+  constructor(capacity, half, material) {
+    this.capacity = capacity;
+    this.n = 0;
     this.half = half;
     this.k = half.round ? RING : 4;
-    const g = new THREE.BufferGeometry();
-    this.pos = new Float32Array(n * this.k * 3);
-    this.col = new Float32Array(n * this.k * 3);
-    g.setAttribute('position', new THREE.BufferAttribute(this.pos, 3));
-    g.setAttribute('color', new THREE.BufferAttribute(this.col, 3));
-    const idx = [];
-    for (let i = 0; i + 1 < n; ++i)
-      for (let j = 0; j < this.k; ++j) {
-        const a = i * this.k + j, b = i * this.k + ((j + 1) % this.k);
-        const c = a + this.k, d = b + this.k;
-        idx.push(a, c, b, b, c, d);
+    const k = this.k, g = new THREE.BufferGeometry();
+    this.pos = new Float32Array(capacity * k * 3);
+    this.nor = new Float32Array(capacity * k * 3);
+    this.col = new Float32Array(capacity * k * 3);
+    g.setAttribute('position', new THREE.BufferAttribute(this.pos, 3).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('normal', new THREE.BufferAttribute(this.nor, 3).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('color', new THREE.BufferAttribute(this.col, 3).setUsage(THREE.DynamicDrawUsage));
+    const idx = new Uint32Array(Math.max(0, capacity - 1) * k * 6);
+    let o = 0;
+    for (let i = 0; i + 1 < capacity; ++i)
+      for (let j = 0; j < k; ++j) {
+        const a = i * k + j, b = i * k + ((j + 1) % k);
+        const c = a + k, d = b + k;
+        idx[o++] = a; idx[o++] = c; idx[o++] = b;
+        idx[o++] = b; idx[o++] = c; idx[o++] = d;
       }
-    g.setIndex(idx);
+    g.setIndex(new THREE.BufferAttribute(idx, 1));
+    // The section's offsets (across, up) and its normals' (an ellipse's gradient; the
+    // rectangle's corners as the ellipse through them), once.
+    this.cb = new Float32Array(k); this.cn = new Float32Array(k);
+    this.gb = new Float32Array(k); this.gn = new Float32Array(k);
+    for (let j = 0; j < k; ++j) {
+      let cb, cn;
+      if (half.round) {
+        const ang = (2 * Math.PI * j) / k;
+        cb = half.w * Math.cos(ang); cn = half.h * Math.sin(ang);
+      } else {
+        cb = half.w * (j === 0 || j === 3 ? 1 : -1); cn = half.h * (j < 2 ? 1 : -1);
+      }
+      const gb = cb / (half.w * half.w), gn = cn / (half.h * half.h), l = Math.hypot(gb, gn);
+      this.cb[j] = cb; this.cn[j] = cn; this.gb[j] = gb / l; this.gn[j] = gn / l;
+    }
     this.geometry = g;
     this.mesh = new THREE.Mesh(g, material);
+    this.plain = null;  // the plain colour the colours hold, or null
+    this.setCount(capacity);
   }
-  // points: Float32Array of n xyz; ups: optional Float32Array of n xyz (section "up").
+  // Draws the first n points (n <= capacity).
+  setCount(n) {
+    if (n === this.n) return;
+    this.n = n;
+    this.geometry.setDrawRange(0, Math.max(0, n - 1) * this.k * 6);
+    this.plain = null;
+  }
+  // points: n xyz (n = this.n); ups: optional n xyz (section "up"), else fallbackUp.
   update(points, ups, fallbackUp) {
-    const T = new THREE.Vector3(), N = new THREE.Vector3(), B = new THREE.Vector3();
-    const P = new THREE.Vector3(), U = new THREE.Vector3();
-    const { n, k, half } = this;
+    const { n, k, pos, nor, cb, cn, gb, gn } = this;
     for (let i = 0; i < n; ++i) {
       const a = Math.max(0, i - 1), b = Math.min(n - 1, i + 1);
-      T.set(points[3 * b] - points[3 * a], points[3 * b + 1] - points[3 * a + 1],
-            points[3 * b + 2] - points[3 * a + 2]).normalize();
-      if (ups) U.set(ups[3 * i], ups[3 * i + 1], ups[3 * i + 2]);
-      else U.copy(fallbackUp);
-      N.copy(U).addScaledVector(T, -U.dot(T));
+      T_.set(points[3 * b] - points[3 * a], points[3 * b + 1] - points[3 * a + 1],
+             points[3 * b + 2] - points[3 * a + 2]).normalize();
+      if (ups) U_.set(ups[3 * i], ups[3 * i + 1], ups[3 * i + 2]);
+      else U_.copy(fallbackUp);
+      N_.copy(U_).addScaledVector(T_, -U_.dot(T_));
       // "Up" along the tangent: any direction across it will do.
-      if (N.lengthSq() < 1e-12) N.set(T.y, -T.x, 0);
-      if (N.lengthSq() < 1e-12) N.set(0, T.z, -T.y);
-      N.normalize();
-      B.crossVectors(N, T).normalize();  // width direction (up x axis)
-      P.set(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+      if (N_.lengthSq() < 1e-12) N_.set(T_.y, -T_.x, 0);
+      if (N_.lengthSq() < 1e-12) N_.set(0, T_.z, -T_.y);
+      N_.normalize();
+      B_.crossVectors(N_, T_).normalize();  // width direction (up x axis)
+      const px = points[3 * i], py = points[3 * i + 1], pz = points[3 * i + 2];
       for (let j = 0; j < k; ++j) {
-        let cb, cn;
-        if (half.round) {
-          const ang = (2 * Math.PI * j) / k;
-          cb = half.w * Math.cos(ang); cn = half.h * Math.sin(ang);
-        } else {
-          cb = half.w * (j === 0 || j === 3 ? 1 : -1); cn = half.h * (j < 2 ? 1 : -1);
-        }
         const o = 3 * (i * k + j);
-        this.pos[o] = P.x + cb * B.x + cn * N.x;
-        this.pos[o + 1] = P.y + cb * B.y + cn * N.y;
-        this.pos[o + 2] = P.z + cb * B.z + cn * N.z;
+        pos[o] = px + cb[j] * B_.x + cn[j] * N_.x;
+        pos[o + 1] = py + cb[j] * B_.y + cn[j] * N_.y;
+        pos[o + 2] = pz + cb[j] * B_.z + cn[j] * N_.z;
+        nor[o] = gb[j] * B_.x + gn[j] * N_.x;
+        nor[o + 1] = gb[j] * B_.y + gn[j] * N_.y;
+        nor[o + 2] = gb[j] * B_.z + gn[j] * N_.z;
       }
     }
-    this.geometry.attributes.position.needsUpdate = true;
-    this.geometry.computeVertexNormals();
-    this.geometry.computeBoundingSphere();
+    markUpdated(this.geometry, 'position', 3 * n * k);
+    markUpdated(this.geometry, 'normal', 3 * n * k);
+    boundPrefix(this.geometry, pos, n * k);
   }
-  // Colour every ring by a per-point value in [0, 1] (blue -> red), or the plain colour.
+  // Colour every ring by a per-point value in [0, 1] (blue -> red), or the plain colour
+  // (written only when it changes).
   colour(values, base) {
-    const c = new THREE.Color();
+    if (!values && this.plain === base) return;
     for (let i = 0; i < this.n; ++i) {
-      if (values) c.setHSL(0.66 * (1 - Math.min(1, values[i])), 0.85, 0.5);
-      else c.set(base);
-      for (let j = 0; j < this.k; ++j) c.toArray(this.col, 3 * (i * this.k + j));
+      if (values) colour_.setHSL(0.66 * (1 - Math.min(1, values[i])), 0.85, 0.5);
+      else colour_.set(base);
+      for (let j = 0; j < this.k; ++j) colour_.toArray(this.col, 3 * (i * this.k + j));
     }
-    this.geometry.attributes.color.needsUpdate = true;
+    this.plain = values ? null : base;
+    markUpdated(this.geometry, 'color', 3 * this.n * this.k);
   }
 }
 
-// A grid surface of nu x nv points: positions rewritten per frame.
+// A grid surface of up to capacityU x capacityV points, nu x nv of them drawn (u fastest,
+// point j nu + i): arrays allocated once, the index rewritten when the grid changes,
+// positions and normals (central differences on the grid) rewritten in place per frame.
 class Surface {
-  constructor(nu, nv, material) {
-    this.nu = nu; this.nv = nv;
+  constructor(capacityU, capacityV, material) {
+    const cap = capacityU * capacityV;
+    this.nu = this.nv = 0;
     const g = new THREE.BufferGeometry();
-    this.pos = new Float32Array(nu * nv * 3);
-    this.col = new Float32Array(nu * nv * 3);
-    g.setAttribute('position', new THREE.BufferAttribute(this.pos, 3));
-    g.setAttribute('color', new THREE.BufferAttribute(this.col, 3));
-    const idx = [];
+    this.pos = new Float32Array(cap * 3);
+    this.nor = new Float32Array(cap * 3);
+    this.col = new Float32Array(cap * 3);
+    g.setAttribute('position', new THREE.BufferAttribute(this.pos, 3).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('normal', new THREE.BufferAttribute(this.nor, 3).setUsage(THREE.DynamicDrawUsage));
+    g.setAttribute('color', new THREE.BufferAttribute(this.col, 3).setUsage(THREE.DynamicDrawUsage));
+    this.idx = new Uint32Array(Math.max(0, capacityU - 1) * Math.max(0, capacityV - 1) * 6);
+    g.setIndex(new THREE.BufferAttribute(this.idx, 1).setUsage(THREE.DynamicDrawUsage));
+    this.geometry = g;
+    this.mesh = new THREE.Mesh(g, material);
+    this.plain = null;
+    this.setGrid(capacityU, capacityV);
+  }
+  // Draws an nu x nv grid (nu nv <= the capacity).
+  setGrid(nu, nv) {
+    if (nu === this.nu && nv === this.nv) return;
+    this.nu = nu; this.nv = nv;
+    let o = 0;
     for (let j = 0; j + 1 < nv; ++j)
       for (let i = 0; i + 1 < nu; ++i) {
         const a = j * nu + i, b = a + 1, c = a + nu, d = c + 1;
-        idx.push(a, b, c, b, d, c);
+        this.idx[o++] = a; this.idx[o++] = b; this.idx[o++] = c;
+        this.idx[o++] = b; this.idx[o++] = d; this.idx[o++] = c;
       }
-    g.setIndex(idx);
-    this.geometry = g;
-    this.mesh = new THREE.Mesh(g, material);
+    this.geometry.index.clearUpdateRanges();
+    this.geometry.index.addUpdateRange(0, o);
+    this.geometry.index.needsUpdate = true;
+    this.geometry.setDrawRange(0, o);
+    this.plain = null;
   }
+  // The grid's positions (already in this.pos when points is null) and their normals.
   update(points) {
-    this.pos.set(points.subarray(0, this.pos.length));
-    this.geometry.attributes.position.needsUpdate = true;
-    this.geometry.computeVertexNormals();
-    this.geometry.computeBoundingSphere();
+    const { nu, nv, pos, nor } = this, n = nu * nv;
+    if (points) pos.set(points.subarray(0, 3 * n));
+    for (let j = 0; j < nv; ++j) {
+      const j0 = Math.max(0, j - 1), j1 = Math.min(nv - 1, j + 1);
+      for (let i = 0; i < nu; ++i) {
+        const i0 = Math.max(0, i - 1), i1 = Math.min(nu - 1, i + 1);
+        const a = 3 * (j * nu + i0), b = 3 * (j * nu + i1), c = 3 * (j0 * nu + i), d = 3 * (j1 * nu + i);
+        const ux = pos[b] - pos[a], uy = pos[b + 1] - pos[a + 1], uz = pos[b + 2] - pos[a + 2];
+        const vx = pos[d] - pos[c], vy = pos[d + 1] - pos[c + 1], vz = pos[d + 2] - pos[c + 2];
+        let nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+        const l = Math.hypot(nx, ny, nz);
+        if (l > 0) { nx /= l; ny /= l; nz /= l; } else { nx = 0; ny = 0; nz = 1; }
+        const o = 3 * (j * nu + i);
+        nor[o] = nx; nor[o + 1] = ny; nor[o + 2] = nz;
+      }
+    }
+    markUpdated(this.geometry, 'position', 3 * n);
+    markUpdated(this.geometry, 'normal', 3 * n);
+    boundPrefix(this.geometry, pos, n);
   }
   colour(values, base) {
-    const c = new THREE.Color();
+    if (!values && this.plain === base) return;
     for (let i = 0; i < this.nu * this.nv; ++i) {
-      if (values) c.setHSL(0.66 * (1 - Math.min(1, values[i])), 0.85, 0.5);
-      else c.set(base);
-      c.toArray(this.col, 3 * i);
+      if (values) colour_.setHSL(0.66 * (1 - Math.min(1, values[i])), 0.85, 0.5);
+      else colour_.set(base);
+      colour_.toArray(this.col, 3 * i);
     }
-    this.geometry.attributes.color.needsUpdate = true;
+    this.plain = values ? null : base;
+    markUpdated(this.geometry, 'color', 3 * this.nu * this.nv);
   }
 }
 
 // Reference positions, to measure deformation for colouring and scaling.
+// Distances of the first n points from ref into out; returns their largest (at least 1e-12).
+function distancesInto(points, ref, n, out) {
+  let max = 1e-12;
+  for (let i = 0; i < n; ++i) {
+    out[i] = Math.hypot(points[3 * i] - ref[3 * i], points[3 * i + 1] - ref[3 * i + 1],
+                        points[3 * i + 2] - ref[3 * i + 2]);
+    if (out[i] > max) max = out[i];
+  }
+  return max;
+}
+
 function distances(points, ref) {
   const n = points.length / 3, d = new Float32Array(n);
   for (let i = 0; i < n; ++i)
@@ -171,6 +283,13 @@ export class Viewer {
     this.colourByDeformation = false;
     this.modeAnimation = null;  // {body, mode, amplitude, omega}
     this.renders = 0;
+    // Level of detail (updateLod): the view it was picked for, when, and how often.
+    this.lodMatrix = new THREE.Matrix4();
+    this.lodSize = new THREE.Vector2();
+    this.lodKey = new Float64Array(34);
+    this.lodAt = -Infinity;
+    this.lodDirty = true;
+    this.lodPicks = 0;
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
   }
@@ -189,6 +308,7 @@ export class Viewer {
     this.joints.clear();
     this.drawables = [];
     this.reference = null;
+    this.lastQ = null;
   }
 
   // The joint markers (joints.js): {name, type, position, axis, object, ...} per joint of the
@@ -216,16 +336,27 @@ export class Viewer {
       const d = { body, colour, kind: null, object: null };
       // By the scene's drawing kind (docs/streaming.md); a body with a frame and no known
       // drawing is drawn by its pose.
+      // ANCF bodies at the screen's resolution (lod.js): arrays for the most points they
+      // can get, the points picked from the view (pickLod).
       if (body.drawing === 'hermite-curve') {
         d.kind = 'curve';
-        d.samples = 8;
-        const n = (body.nodes - 1) * d.samples + 1;
-        d.tube = new Tube(n, halfSizes(body), material);
+        d.sampler = new CurveSampler(body);
+        const cap = d.sampler.capacity;
+        d.points = new Float32Array(3 * cap);
+        d.ups = d.sampler.beam ? new Float32Array(3 * cap) : null;
+        d.refPoints = new Float32Array(3 * cap);
+        d.dist = new Float32Array(cap);
+        d.up = new THREE.Vector3(...(body.up ?? [0, 0, 1]));
+        d.tube = new Tube(cap, halfSizes(body), material);
         d.object = d.tube.mesh;
       } else if (body.drawing === 'adini-surface') {
         d.kind = 'surface';
-        d.samples = 6;
-        d.surface = new Surface((body.grid[0] - 1) * d.samples + 1, (body.grid[1] - 1) * d.samples + 1, material);
+        d.sampler = new SurfaceSampler(body);
+        const cap = d.sampler.capacityU * d.sampler.capacityV;
+        d.surface = new Surface(d.sampler.capacityU, d.sampler.capacityV, material);
+        d.points = d.surface.pos;  // evaluated in place
+        d.refPoints = new Float32Array(3 * cap);
+        d.dist = new Float32Array(cap);
         d.object = d.surface.mesh;
       } else if (body.drawing === 'modal-mesh') {
         if (body.grid) {
@@ -292,7 +423,16 @@ export class Viewer {
   setFrame(q, t = 0) {
     if (!this.sceneInfo) return;
     if (!this.reference) this.reference = Float32Array.from(q);
+    this.lastQ = q;
     const scale = this.deformScale;
+    // Scaled or animated coordinates go into one scratch copy of q (each body changes only
+    // its own), made once per frame when needed.
+    if (this.scratchQ?.length !== q.length) this.scratchQ = new Float32Array(q.length);
+    let copied = false;
+    const scratch = () => {
+      if (!copied) { this.scratchQ.set(q); copied = true; }
+      return this.scratchQ;
+    };
     // Deformation scaling: q' = q_ref_rigid + scale * (q - ...) is formulation-specific:
     // modal bodies scale their modal coordinates, ANCF bodies their nodal displacement from
     // the first frame.
@@ -307,7 +447,7 @@ export class Viewer {
       let qq = q;
       if (d.kind.startsWith('modal')) {
         if (scale !== 1 || (this.modeAnimation && this.modeAnimation.body === b.name)) {
-          qq = Float32Array.from(q);
+          qq = scratch();
           const m = b.modal_coordinates;
           for (let k = 0; k < b.modes; ++k) qq[m + k] *= scale;
           const a = this.modeAnimation;
@@ -317,37 +457,46 @@ export class Viewer {
           }
         }
       } else if (scale !== 1) {
-        qq = Float32Array.from(q);
+        qq = scratch();
         for (let i = b.offset; i < b.offset + b.size; ++i)
           qq[i] = this.reference[i] + scale * (q[i] - this.reference[i]);
       }
-      let points, ref;
-      if (d.kind === 'curve') {
-        // The beam's section turns with its height director r_z; a cable's keeps the up vector.
-        const c = S.sampleCurveFrames(b, qq, d.samples);
-        points = c.positions;
-        ref = this.colourByDeformation ? S.sampleCurve(b, this.reference, d.samples) : null;
-        d.tube.update(points, c.rz, new THREE.Vector3(...(b.up ?? [0, 0, 1])));
-      } else if (d.kind === 'surface') {
-        points = S.sampleSurface(b, qq, d.samples).positions;
-        ref = this.colourByDeformation ? S.sampleSurface(b, this.reference, d.samples).positions : null;
-        d.surface.update(points);
-      } else {
-        const order = d.kind === 'modal-curve' ? d.order : b.nodes.map((_, i) => i);
-        points = new Float32Array(order.length * 3);
-        order.forEach((node, i) => points.set(S.modalPoint(b, qq, node), 3 * i));
-        if (this.colourByDeformation) {
-          // Deformation of a modal body: its elastic displacement Phi a (frame motion removed).
-          ref = new Float32Array(points.length);
-          const rigidQ = Float32Array.from(qq);
-          for (let k = 0; k < b.modes; ++k) rigidQ[b.modal_coordinates + k] = 0;
-          order.forEach((node, i) => ref.set(S.modalPoint(b, rigidQ, node), 3 * i));
-        }
+      if (d.sampler) {
+        // ANCF: the picked points evaluated in place (no allocation).
+        if (!d.sampler.count) this.pickLod(d, qq);
         if (d.tube) {
-          const up = b.up ? S.rotate(S.bodyPose(b, qq).R, b.up) : [0, 0, 1];
-          d.tube.update(points, null, new THREE.Vector3(...up));
-        } else d.surface.update(points);
+          // The beam's section turns with its height director r_z; a cable's keeps `up`.
+          d.sampler.evaluate(qq, d.points, d.ups);
+          d.tube.update(d.points, d.ups, d.up);
+        } else {
+          d.sampler.evaluate(qq, d.points);
+          d.surface.update(null);
+        }
+        const target = d.tube ?? d.surface;
+        if (this.colourByDeformation) {
+          const n = d.tube ? d.tube.n : d.surface.nu * d.surface.nv;
+          const max = distancesInto(d.points, d.refPoints, n, d.dist);
+          for (let i = 0; i < n; ++i) d.dist[i] /= max;
+          target.colour(d.dist, d.colour);
+        } else target.colour(null, d.colour);
+        continue;
       }
+      // Modal bodies: their FE display nodes (few), deformed by the modal coordinates.
+      let points, ref;
+      const order = d.kind === 'modal-curve' ? d.order : b.nodes.map((_, i) => i);
+      points = new Float32Array(order.length * 3);
+      order.forEach((node, i) => points.set(S.modalPoint(b, qq, node), 3 * i));
+      if (this.colourByDeformation) {
+        // Deformation of a modal body: its elastic displacement Phi a (frame motion removed).
+        ref = new Float32Array(points.length);
+        const rigidQ = Float32Array.from(qq);
+        for (let k = 0; k < b.modes; ++k) rigidQ[b.modal_coordinates + k] = 0;
+        order.forEach((node, i) => ref.set(S.modalPoint(b, rigidQ, node), 3 * i));
+      }
+      if (d.tube) {
+        const up = b.up ? S.rotate(S.bodyPose(b, qq).R, b.up) : [0, 0, 1];
+        d.tube.update(points, null, new THREE.Vector3(...up));
+      } else d.surface.update(points);
       const target = d.tube ?? d.surface;
       if (ref) {
         const dist = distances(points, ref);
@@ -358,7 +507,9 @@ export class Viewer {
     // The joints follow the bodies as drawn: ANCF displacements scaled as above.
     let drawn = q;
     if (scale !== 1) {
-      drawn = Float32Array.from(q);
+      if (this.drawnQ?.length !== q.length) this.drawnQ = new Float32Array(q.length);
+      drawn = this.drawnQ;
+      drawn.set(q);
       for (const d of this.drawables) {
         if (d.kind !== 'curve' && d.kind !== 'surface') continue;
         for (let i = d.body.offset; i < d.body.offset + d.body.size; ++i)
@@ -391,10 +542,58 @@ export class Viewer {
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(c);
     this.controls.update();
+    this.lodAt = -Infinity;  // the fitted view's level of detail at the next render
+  }
+
+  // The view for picking the level of detail (lod.js): world to clip and the drawing
+  // buffer's size in pixels.
+  lodCamera() {
+    this.camera.updateMatrixWorld();
+    this.lodMatrix.multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse);
+    this.renderer.getDrawingBufferSize(this.lodSize);
+    return { m: this.lodMatrix.elements, width: this.lodSize.x, height: this.lodSize.y };
+  }
+
+  // Picks drawable d's points for the view from the node positions in q; the reference's
+  // points (colour by deformation) with them.
+  pickLod(d, q, camera = this.lodCamera()) {
+    d.sampler.pick(camera, q);
+    if (d.tube) {
+      d.tube.setCount(d.sampler.count);
+      d.sampler.evaluate(this.reference ?? q, d.refPoints, null);
+    } else {
+      d.surface.setGrid(d.sampler.nu, d.sampler.nv);
+      d.sampler.evaluate(this.reference ?? q, d.refPoints);
+    }
+    ++this.lodPicks;
+  }
+
+  // Picks the level of detail again when the view has changed (camera moved or zoomed, canvas
+  // resized; at most every LOD_INTERVAL_MS while it keeps changing, and once more when it
+  // stops), and redraws the frame shown with it.
+  updateLod() {
+    if (!this.lastQ || !this.drawables.some((d) => d.sampler)) return;
+    this.camera.updateMatrixWorld();
+    this.renderer.getDrawingBufferSize(this.lodSize);
+    const key = this.lodKey, w = this.camera.matrixWorld.elements, p = this.camera.projectionMatrix.elements;
+    let changed = key[32] !== this.lodSize.x || key[33] !== this.lodSize.y;
+    for (let i = 0; i < 16 && !changed; ++i) changed = key[i] !== w[i] || key[16 + i] !== p[i];
+    if (changed) {
+      key.set(w, 0); key.set(p, 16); key[32] = this.lodSize.x; key[33] = this.lodSize.y;
+      this.lodDirty = true;
+    }
+    const now = performance.now();
+    if (!this.lodDirty || now - this.lodAt < LOD_INTERVAL_MS) return;
+    this.lodDirty = false;
+    this.lodAt = now;
+    const camera = this.lodCamera();
+    for (const d of this.drawables) if (d.sampler) this.pickLod(d, this.lastQ, camera);
+    this.setFrame(this.lastQ, this.t);
   }
 
   render() {
     this.controls.update();
+    this.updateLod();
     this.renderer.render(this.scene, this.camera);
     ++this.renders;
   }
