@@ -25,7 +25,7 @@ export const CURVE_SAMPLES_PER_ELEMENT = 8;
 export const SURFACE_SAMPLES_PER_ELEMENT = 6;
 /** Screen pixels per sample interval wanted. */
 export const CURVE_PIXELS = 3;
-export const SURFACE_PIXELS = 4;
+export const SURFACE_PIXELS = 8;
 /** Bounds on the intervals along a curve, and along each side of a surface. */
 export const CURVE_MIN_INTERVALS = 32, CURVE_MAX_INTERVALS = 1024;
 export const SURFACE_MIN_INTERVALS = 24, SURFACE_MAX_INTERVALS = 128;
