@@ -119,9 +119,10 @@ function fromPolyline(p, pts, count) {
   return best;
 }
 
-test('the 2000-element cable as drawn lies on the cable (its shape functions and its sensor)', async () => {
-  await openFinishedRun(page, server.url, 'lod-cable-2000');
-  const f = await drawnFrame('cable');
+// Checks the drawn cable of frame f (drawnFrame): the points are screen-resolution ones, each
+// drawn section's centre is the cable's point at its s, the run's sensor lies on the drawn
+// centreline, and the cable is on screen. Returns the sensor's distance from it.
+function checkCable(f) {
   // Screen resolution, not the mesh's: far fewer points than 8 per element, more than the
   // lower bound, the index drawn for exactly them.
   assert.ok(f.n > lod.CURVE_MIN_INTERVALS && f.n < 2000, `${f.n} points along the cable`);
@@ -147,10 +148,31 @@ test('the 2000-element cable as drawn lies on the cable (its shape functions and
   assert.ok(mid.every(Number.isFinite), JSON.stringify(f.row));
   const off = fromPolyline(mid, centres, f.n);
   assert.ok(off < 1e-5, `the sensor 'mid' at t = ${f.t} is ${off} m from the drawn cable`);
-  // And it is on screen.
   assert.ok(f.pixels > 300, `${f.pixels} pixels of the cable in view`);
+  return off;
+}
+
+test('the 2000-element cable as drawn lies on the cable (its shape functions and its sensor)', async () => {
+  await openFinishedRun(page, server.url, 'lod-cable-2000');
+  const f = await drawnFrame('cable');
+  const off = checkCable(f);
   console.log(`lod-cable-2000: ${f.n} points drawn, sensor ${off.toExponential(1)} m from them, ` +
               `${f.pixels} pixels`);
+  // Replay does not pick the level of detail again (the view is the same)...
+  const picks = () => page.evaluate(() => window.flexmbd.viewer.lodPicks);
+  const before = await picks();
+  await replayFps(page, { warmup: 0, seconds: 1 });
+  assert.equal(await picks(), before, 'the level of detail was picked again during replay');
+  // ...zooming in does: the camera 3 times closer to the view's centre, more points.
+  await page.evaluate(() => {
+    const v = window.flexmbd.viewer;
+    v.camera.position.sub(v.controls.target).multiplyScalar(1 / 3).add(v.controls.target);
+  });
+  await page.waitForFunction((p) => window.flexmbd.viewer.lodPicks > p, before);
+  const near = await drawnFrame('cable');
+  assert.ok(near.n > 1.5 * f.n, `zoomed in: ${near.n} points, ${f.n} before`);
+  checkCable(near);
+  console.log(`lod-cable-2000 zoomed in 3x: ${near.n} points drawn`);
   assert.deepEqual(problems, []);
 });
 
