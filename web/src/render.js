@@ -12,10 +12,11 @@ function loop() {
     const f = app.frames[i];
     viewer.setFrame(f.q, f.t);
     app.shown = f;
-    $('time').textContent = `t = ${f.t.toFixed(3)} s`;
-    const slider = $('slider');
-    slider.max = String(Math.max(0, n - 1));
-    if (app.cursor < 0) slider.value = String(i);
+    // The label and slider are written only when they change (each write restyles the bar).
+    const label = `t = ${f.t.toFixed(3)} s`, slider = $('slider'), max = String(Math.max(0, n - 1));
+    if ($('time').textContent !== label) $('time').textContent = label;
+    if (slider.max !== max) slider.max = max;
+    if (app.cursor < 0 && slider.value !== String(i)) slider.value = String(i);
     app.newFrame = false;
     if (app.needFit) { viewer.fit(); app.needFit = false; }
   }
