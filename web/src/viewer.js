@@ -429,10 +429,6 @@ export class Viewer {
     // its own), made once per frame when needed.
     if (this.scratchQ?.length !== q.length) this.scratchQ = new Float32Array(q.length);
     let copied = false;
-    const scratch = () => {
-      if (!copied) { this.scratchQ.set(q); copied = true; }
-      return this.scratchQ;
-    };
     // Deformation scaling: q' = q_ref_rigid + scale * (q - ...) is formulation-specific:
     // modal bodies scale their modal coordinates, ANCF bodies their nodal displacement from
     // the first frame.
@@ -447,7 +443,8 @@ export class Viewer {
       let qq = q;
       if (d.kind.startsWith('modal')) {
         if (scale !== 1 || (this.modeAnimation && this.modeAnimation.body === b.name)) {
-          qq = scratch();
+          if (!copied) { this.scratchQ.set(q); copied = true; }
+          qq = this.scratchQ;
           const m = b.modal_coordinates;
           for (let k = 0; k < b.modes; ++k) qq[m + k] *= scale;
           const a = this.modeAnimation;
@@ -457,7 +454,8 @@ export class Viewer {
           }
         }
       } else if (scale !== 1) {
-        qq = scratch();
+        if (!copied) { this.scratchQ.set(q); copied = true; }
+        qq = this.scratchQ;
         for (let i = b.offset; i < b.offset + b.size; ++i)
           qq[i] = this.reference[i] + scale * (q[i] - this.reference[i]);
       }
