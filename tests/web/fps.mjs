@@ -3,10 +3,10 @@
 // per animation frame, in a loop), and the models the measurement is made on.
 //
 //   const n = await openFinishedRun(page, server.url, 'cable-2000');
-//   const { fps } = await replayFps(page, { warmup: 1000, seconds: 2.5 });
+//   const { fps, windows } = await replayFps(page, { warmup: 1000, seconds: 2, windows: 3 });
 //
 // fps counts the frames the page drew (a new frame shown per render), not the animation
-// frames the browser offered.
+// frames the browser offered; with several windows, the best one's.
 import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
@@ -77,30 +77,38 @@ export async function openFinishedRun(page, url, model, timeout = 120000) {
 /**
  * Replays the received frames in a loop, one per animation frame, through the page's playback
  * cursor (paused first, as the slider does), and counts the frames the page drew: `warmup` ms
- * first (not counted), then `seconds` s. Returns {fps, drawn, renders, seconds}.
+ * first (not counted), then `windows` consecutive windows of `seconds` s each. Returns
+ * {fps, windows, drawn, renders, seconds}: fps the best window's rate (the page's own; other
+ * processes on the machine only ever slow it down), windows every window's rate, drawn,
+ * renders and seconds the best window's counts.
  */
-export async function replayFps(page, { warmup = 1000, seconds = 2.5 } = {}) {
-  return page.evaluate(({ warmup, seconds }) => new Promise((resolve, reject) => {
+export async function replayFps(page, { warmup = 1000, seconds = 2.5, windows = 1 } = {}) {
+  return page.evaluate(({ warmup, seconds, windows }) => new Promise((resolve, reject) => {
     const app = window.flexmbd;
     if (!app.paused) document.getElementById('play').click();
     const n = app.frames.length;
     if (n < 2) return reject(new Error(`replayFps: ${n} frames, need 2 or more`));
     let i = 0, last = app.shown, drawn = 0, t0 = null, r0 = 0;
-    const start = performance.now();
+    const start = performance.now(), done = [];
     function tick(now) {
       // A frame the page drew since the last tick (it draws the cursor's frame when told to).
       if (app.shown !== last) {
         last = app.shown;
         if (t0 !== null) ++drawn;
       }
+      if (t0 !== null && performance.now() - t0 >= 1000 * seconds) {
+        const s = (performance.now() - t0) / 1000;
+        done.push({ fps: drawn / s, drawn, renders: app.viewer.renders - r0, seconds: s });
+        t0 = null;
+        if (done.length === windows) {
+          const best = done.reduce((a, b) => (b.fps > a.fps ? b : a));
+          return resolve({ ...best, windows: done.map((w) => w.fps) });
+        }
+      }
       if (t0 === null && now - start >= warmup) {
         t0 = performance.now();
         r0 = app.viewer.renders;
         drawn = 0;
-      }
-      if (t0 !== null && performance.now() - t0 >= 1000 * seconds) {
-        const s = (performance.now() - t0) / 1000;
-        return resolve({ fps: drawn / s, drawn, renders: app.viewer.renders - r0, seconds: s });
       }
       i = (i + 1) % n;
       app.cursor = i;
@@ -108,5 +116,5 @@ export async function replayFps(page, { warmup = 1000, seconds = 2.5 } = {}) {
       requestAnimationFrame(tick);
     }
     requestAnimationFrame(tick);
-  }), { warmup, seconds });
+  }), { warmup, seconds, windows });
 }

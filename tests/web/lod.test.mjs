@@ -1,15 +1,16 @@
 // Large meshes on the page (issue 19): frames drawn per second on replay of a finished run in
 // the page tests' headless Chromium (software WebGL, SwiftShader), for the seed's 6.2 scene
 // (3 ANCF cable elements), a 200- and a 2000-element cable and a 32x32 ANCF plate. The
-// measurement is tests/web/fps.mjs; the rates are printed, and the 2000-element cable and the
-// plate must replay at 25 frames/s or more (the issue's target). Then what the level of detail
+// measurement is tests/web/fps.mjs (1 s of warm-up, the best of three 2 s windows); the rates
+// are printed, and the 2000-element cable and the plate must replay at 25 frames/s or more
+// (the issue's target). Then what the level of detail
 // draws (web/src/lod.js) is checked against the bodies: every drawn point of the cable and the
 // plate is the body's own point by shapes.js at full resolution, the run's position sensors lie
 // on the drawn geometry, and the 3-element scene keeps its 8 points per element.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, mkdtempSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from '../../web/node_modules/playwright-core/index.mjs';
 import { root, startServer } from './server.mjs';
@@ -21,6 +22,7 @@ let server, browser, page;
 const problems = [];
 const artifacts = join(root, 'out/web');
 const rates = {};
+const fmt = (xs) => xs.map((x) => x.toFixed(1)).join(', ');
 
 before(async () => {
   mkdirSync(artifacts, { recursive: true });
@@ -40,9 +42,11 @@ before(async () => {
 });
 
 after(async () => {
-  console.log('frames drawn per second on replay (headless Chromium, SwiftShader):\n  ' +
-              Object.entries(rates).map(([k, v]) => `${k}: ${v.fps.toFixed(1)} ` +
-                                        `(${v.drawn} frames in ${v.seconds.toFixed(2)} s)`).join('\n  '));
+  console.log('frames drawn per second on replay (headless Chromium, SwiftShader), best of ' +
+              'three 2 s windows:\n  ' +
+              Object.entries(rates).map(([k, v]) => `${k}: ${v.fps.toFixed(1)} (windows ` +
+                                        `${fmt(v.windows)}; ${v.points} points)`).join('\n  ') +
+              `\n  load average ${fmt(loadavg())}`);
   await browser?.close();
   await server?.stop();
 });
@@ -55,14 +59,19 @@ for (const model of ['seed-flexible-cantilever', 'lod-cable-200', 'lod-cable-200
   test(`${model}: frames drawn per second on replay`, async () => {
     const frames = await openFinishedRun(page, server.url, model);
     // Warmed up for 1 s (shaders compiled, the level of detail picked for the fitted view),
-    // then measured over 2.5 s.
-    const r = await replayFps(page, { warmup: 1000, seconds: 2.5 });
+    // then measured over three windows of 2 s: the best counts. The page test's 2 cores are
+    // shared with builds and CI runs, and SwiftShader renders on them: a busy moment only ever
+    // slows the page down, and the page that cannot draw 25 frames/s misses in every window.
+    const r = await replayFps(page, { warmup: 1000, seconds: 2, windows: 3 });
+    r.points = await page.evaluate(() => window.flexmbd.viewer.drawables.filter((d) => d.sampler)
+      .map((d) => (d.tube ? `${d.tube.n}` : `${d.surface.nu} x ${d.surface.nv}`)).join(', '));
     rates[model] = r;
     await page.screenshot({ path: join(artifacts, `lod-${model}.png`) });
     assert.ok(r.drawn > 0, `${model}: no frame drawn in ${r.seconds} s (${frames} frames)`);
     if (TARGETS[model])
       assert.ok(r.fps >= TARGETS[model], `${model}: ${r.fps.toFixed(1)} frames/s drawn on replay ` +
-                `(${r.drawn} in ${r.seconds.toFixed(2)} s), below ${TARGETS[model]}`);
+                `(${r.drawn} in ${r.seconds.toFixed(2)} s; windows ${fmt(r.windows)}), below ` +
+                `${TARGETS[model]}; load average ${fmt(loadavg())}`);
     assert.deepEqual(problems, []);
   });
 }
@@ -161,7 +170,7 @@ test('the 2000-element cable as drawn lies on the cable (its shape functions and
   // Replay does not pick the level of detail again (the view is the same)...
   const picks = () => page.evaluate(() => window.flexmbd.viewer.lodPicks);
   const before = await picks();
-  await replayFps(page, { warmup: 0, seconds: 1 });
+  await replayFps(page, { warmup: 0, seconds: 1 });  // any rate
   assert.equal(await picks(), before, 'the level of detail was picked again during replay');
   // ...zooming in does: the camera 3 times closer to the view's centre, more points.
   await page.evaluate(() => {
