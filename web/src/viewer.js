@@ -256,10 +256,35 @@ function distances(points, ref) {
   return d;
 }
 
+// Renderers that draw on the CPU.
+const SOFTWARE_WEBGL = /swiftshader|llvmpipe|softpipe|software/i;
+
+// The browser's WebGL renderer, as it names it (unmasked where it can), from a throwaway
+// context; '' when there is none.
+function webglRendererName() {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2');
+    if (!gl) return '';
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = `${gl.getParameter(gl.RENDERER)} ${info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : ''}`;
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+    return name.trim();
+  } catch {
+    return '';
+  }
+}
+
 export class Viewer {
   constructor(container) {
     this.container = container;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    // Multisampling doubles the cost of a frame in software WebGL (SwiftShader: measured on
+    // a 32x32 plate in the page tests' Chromium, docs/web.md): it is left out there, and kept
+    // on a GPU.
+    // The page's address can ask for either (?antialias=1 or 0).
+    this.webglRenderer = webglRendererName();
+    const asked = new URLSearchParams(location.search).get('antialias');
+    this.antialias = asked === '1' || (asked !== '0' && !SOFTWARE_WEBGL.test(this.webglRenderer));
+    this.renderer = new THREE.WebGLRenderer({ antialias: this.antialias, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setClearColor(0xffffff);
     container.appendChild(this.renderer.domElement);
