@@ -45,8 +45,8 @@ function markUpdated(g, name, count) {
   attr.needsUpdate = true;
 }
 
-// The bounding sphere of the first n points of pos, into g's (for three's culling), without
-// the unused tail of the preallocated arrays.
+// The bounding box and sphere of the first n points of pos, into g's (three's culling, and
+// fit's box), without the unused tail of the preallocated arrays.
 function boundPrefix(g, pos, n) {
   let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
   for (let i = 0; i < 3 * n; i += 3) {
@@ -58,6 +58,11 @@ function boundPrefix(g, pos, n) {
     if (z < z0) z0 = z;
     if (z > z1) z1 = z;
   }
+  g.boundingBox ??= new THREE.Box3();
+  if (n > 0) {
+    g.boundingBox.min.set(x0, y0, z0);
+    g.boundingBox.max.set(x1, y1, z1);
+  } else g.boundingBox.makeEmpty();
   g.boundingSphere ??= new THREE.Sphere();
   const c = g.boundingSphere.center.set((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2);
   let r2 = 0;
