@@ -171,8 +171,13 @@ json forcesJson(const Model& sys, const spec::Model& model,
       j["position"] = arr(p_W);
       j["at"] = jointSide(sys, specOf(f.at.body), f.at, p_W, std::nullopt);
     } else {
+      // As compile.cpp places them: b without a location is a's point for a rotational
+      // spring-damper and a bushing, its body's reference point (CM, ground origin) otherwise.
+      const bool coincident = f.type == spec::ForceType::RotationalSpringDamper ||
+                              f.type == spec::ForceType::Bushing;
       const Eigen::Vector3d pa_W = resolvePoint(model, f.a, Mat3::Identity(), nullptr).p_W;
-      const Eigen::Vector3d pb_W = resolvePoint(model, f.b, Mat3::Identity(), &pa_W).p_W;
+      const Eigen::Vector3d pb_W =
+          resolvePoint(model, f.b, Mat3::Identity(), coincident ? &pa_W : nullptr).p_W;
       j["a"] = f.a.body;
       j["b"] = f.b.body;
       j["position"] = arr(pa_W);

@@ -132,7 +132,8 @@ TEST(Scene, AJointOnAnAncfBeamCarriesItsAxisAlongTheDirectorsAndAFreePointIsCoin
 
 TEST(Scene, ForceElementsGiveWhereTheyActOnEachBodyInTheTermsOfAJointsSides) {
   // Reference: the model above plus a spring from the link's point (0.1, 0, 0) (body axes) to
-  // the beam's s = 1 end, and a point force at the link's CM. The link's body x axis is world
+  // the beam's s = 1 end, a point force at the link's CM, and a bushing and a spring from the
+  // same link point to the ground at no given point. The link's body x axis is world
   // y (a quarter turn about z, CM at (0, 0, -0.25)), so its point is at world (0, 0.1, -0.25);
   // the beam's s = 1 end is at world (0.5, 0, -0.5).
   std::string model = kLinkAndBeam;
@@ -143,10 +144,14 @@ TEST(Scene, ForceElementsGiveWhereTheyActOnEachBodyInTheTermsOfAJointsSides) {
   "forces": [{"name": "spring", "type": "spring_damper", "stiffness": 10,
               "a": {"body": "link", "point": [0.1, 0, 0]}, "b": {"body": "rod", "s": 1}},
              {"name": "push", "type": "point_force", "direction": [1, 0, 0], "value": "1",
-              "at": {"body": "link"}}])J");
+              "at": {"body": "link"}},
+             {"name": "mount", "type": "bushing", "stiffness": [1, 1, 1, 1, 1, 1],
+              "a": {"body": "link", "point": [0.1, 0, 0]}, "b": {"body": "ground"}},
+             {"name": "tether", "type": "spring_damper", "stiffness": 1,
+              "a": {"body": "link", "point": [0.1, 0, 0]}, "b": {"body": "ground"}}])J");
   auto sim = test::build(model);
   const json forces = json::parse(sceneMessage(*sim, "r1", "m")).at("forces");
-  ASSERT_EQ(forces.size(), 2u) << forces.dump();
+  ASSERT_EQ(forces.size(), 4u) << forces.dump();
   const auto near = [](const json& a, std::initializer_list<double> b) {
     ASSERT_EQ(a.size(), b.size()) << a.dump();
     int i = 0;
@@ -165,6 +170,11 @@ TEST(Scene, ForceElementsGiveWhereTheyActOnEachBodyInTheTermsOfAJointsSides) {
   EXPECT_EQ(push.at("body"), "link");
   near(push.at("at").at("local"), {0, 0, 0});
   near(push.at("position"), {0, 0, -0.25});
+  // Ground points given no location, as compile.cpp places them: a bushing's is a's point, a
+  // spring's the world origin.
+  near(forces[2].at("position_b"), {0, 0.1, -0.25});
+  near(forces[2].at("at_b").at("world"), {0, 0.1, -0.25});
+  near(forces[3].at("position_b"), {0, 0, 0});
 }
 
 TEST(Scene, TheGearTrainsJointsNameTheirTypesAndTheGearNamesTheJointsItRelates) {
