@@ -77,8 +77,8 @@ struct ModesFileOptions {
 
 // As above. With mode_set "craig-bampton" and a solid mesh that has its matrices
 // (d.solid_stiffness, d.solid_mass): the Craig-Bampton modes of solid_craig_bampton.h with
-// `modes` fixed-interface modes and rigid sections at the stations (all its elastic modes
-// kept), then orthonormalized with respect to the node masses and rotated within their span
+// `modes` fixed-interface modes and each station's section rotation as an interface dof (all
+// its elastic modes kept), then orthonormalized with respect to the node masses and rotated within their span
 // to make Phi^T K Phi diagonal (Rayleigh-Ritz with the node masses). "craig-bampton" on a
 // solid mesh without matrices throws std::invalid_argument; on any other file (which gives
 // the modes or small matrices) the file's free modes are used and `description` says so.

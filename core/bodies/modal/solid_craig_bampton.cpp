@@ -1,6 +1,7 @@
-// Craig-Bampton on a solid mesh: rigid interface sections by a change of variables
-// (u = S x, x = free node translations and 6 dofs per section), then the usual partition into
-// interior and interface dofs of x, fixed-interface modes, constraint modes, reduction.
+// Craig-Bampton on a solid mesh: interface sections by a change of variables (u = S x, x =
+// node translations and, per section, its least-squares rotation in place of 3 of them; the
+// sections stay deformable), then the usual partition into interior and interface dofs of x,
+// fixed-interface modes, constraint modes, reduction.
 #include "bodies/modal/solid_craig_bampton.h"
 
 #include <Eigen/SparseCholesky>

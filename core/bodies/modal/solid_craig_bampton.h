@@ -3,14 +3,16 @@
 // beam whose modes file is such a mesh (modes_file.h). Compile-time work only.
 //
 // A solid mesh has no rotational dofs, and a joint holds a point of the beam's axis with the
-// orientation of its cross-section. So each interface station is made a rigid section (as
-// CalculiX's *RIGID BODY or Nastran's RBE2 would): the nodes of the cross-section through it
-// move as u_i = t + theta x (x_i - p), p the station's point on the axis, and (t, theta) are
-// the station's 6 dofs. Its interface dofs are t, and theta where the attachment uses its
-// orientation (or the rigid motions need it: craig_bampton.h); the other section dofs are
-// interior. The basis: fixed-interface normal modes plus one static constraint mode per
-// interface dof, orthonormalized by the reduced eigenproblem, rigid-body modes dropped, all
-// the others kept (as the built-in beam's craig-bampton set).
+// orientation of its cross-section. So each interface station gets 6 dofs (t, theta): t the
+// translation of its node on the axis, theta the least-squares rigid rotation of the nodes of
+// the cross-section through it (as CalculiX's *DISTRIBUTING COUPLING defines a section's
+// rotation). They enter by a change of coordinates, not a constraint: theta replaces 3 of the
+// section's node translations, the section still deforms (a rigid section, as *RIGID BODY or
+// Nastran's RBE2, stiffened the seed's beam by 0.6 %). Its interface dofs are t, and theta
+// where the attachment uses its orientation (or the rigid motions need it: craig_bampton.h);
+// the other dofs are interior. The basis: fixed-interface normal modes plus one static
+// constraint mode per interface dof, orthonormalized by the reduced eigenproblem, rigid-body
+// modes dropped, all the others kept (as the built-in beam's craig-bampton set).
 #pragma once
 
 #include <string>
