@@ -308,16 +308,13 @@ std::string describe(const spec::ModesData& d, const Candidates& c, int modes,
   return s;
 }
 
-// Kaa = X^T K X over the file's dofs. With the file's own mass matrix, the kept shapes are
-// then rotated within their span to make Kaa diagonal (Rayleigh-Ritz with the node masses), so
-// that frequencies_hz are those of the body. Returns what the description adds.
-std::string modalStiffness(const spec::ModesData& d, MatrixXd& X, ModalBasis& basis) {
-  const int per_node = dofsPerNode(d);
-  const MatrixXd Xf = narrow(X, per_node);
-  const MatrixXd Kaa = Xf.transpose() * denseOf(*d.stiffness, d.stiffness->size) * Xf;
-  basis.Kaa = 0.5 * (Kaa + Kaa.transpose());
-  if (!d.mass_matrix || X.cols() == 0) return "";
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> ritz(basis.Kaa);
+// Rotates the shapes X within their span so that Kaa becomes diagonal (Rayleigh-Ritz with
+// the node masses, X having unit modal mass with respect to them); sets Kaa and
+// frequencies_hz and returns what the description adds (`mass` names the other program's
+// mass the previous frequencies were for).
+std::string ritzRotate(const MatrixXd& Kaa, const std::string& mass, MatrixXd& X,
+                       ModalBasis& basis) {
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> ritz(0.5 * (Kaa + Kaa.transpose()));
   X = X * ritz.eigenvectors();
   for (Eigen::Index k = 0; k < X.cols(); ++k) {
     if (X(largestComponent(X.col(k)), k) < 0.0) X.col(k) = -X.col(k);
@@ -327,8 +324,19 @@ std::string modalStiffness(const spec::ModesData& d, MatrixXd& X, ModalBasis& ba
   basis.frequencies_hz = ritz.eigenvalues().cwiseMax(0.0).cwiseSqrt() / kTwoPi;
   return "; shapes and frequencies by Rayleigh-Ritz with the node masses over the span of "
          "the kept modes (lowest " +
-         text(basis.frequencies_hz(0)) + " Hz; " + text(file_hz) + " Hz with " +
-         d.mass_matrix->path + ")";
+         text(basis.frequencies_hz(0)) + " Hz; " + text(file_hz) + " Hz with " + mass + ")";
+}
+
+// Kaa = X^T K X over the file's dofs. With the file's own mass matrix, the kept shapes are
+// then rotated within their span to make Kaa diagonal (Rayleigh-Ritz with the node masses), so
+// that frequencies_hz are those of the body. Returns what the description adds.
+std::string modalStiffness(const spec::ModesData& d, MatrixXd& X, ModalBasis& basis) {
+  const int per_node = dofsPerNode(d);
+  const MatrixXd Xf = narrow(X, per_node);
+  const MatrixXd Kaa = Xf.transpose() * denseOf(*d.stiffness, d.stiffness->size) * Xf;
+  basis.Kaa = 0.5 * (Kaa + Kaa.transpose());
+  if (!d.mass_matrix || X.cols() == 0) return "";
+  return ritzRotate(Kaa, d.mass_matrix->path, X, basis);
 }
 
 // Mass points and nodes from the final shapes (6 dofs per node).
@@ -471,25 +479,6 @@ Candidates fromSolidCraigBampton(const spec::ModesData& d, int modes,
     c.paths.push_back("craig-bampton mode " + std::to_string(k + 1));
   }
   return c;
-}
-
-// Rotates the shapes X within their span so that Kaa becomes diagonal (Rayleigh-Ritz with
-// the node masses, X having unit modal mass with respect to them); sets Kaa and
-// frequencies_hz and returns what the description adds (`mass` names the other program's
-// mass the previous frequencies were for).
-std::string ritzRotate(const MatrixXd& Kaa, const std::string& mass, MatrixXd& X,
-                       ModalBasis& basis) {
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> ritz(0.5 * (Kaa + Kaa.transpose()));
-  X = X * ritz.eigenvectors();
-  for (Eigen::Index k = 0; k < X.cols(); ++k) {
-    if (X(largestComponent(X.col(k)), k) < 0.0) X.col(k) = -X.col(k);
-  }
-  basis.Kaa = ritz.eigenvalues().cwiseMax(0.0).asDiagonal();
-  const double file_hz = basis.frequencies_hz(0);
-  basis.frequencies_hz = ritz.eigenvalues().cwiseMax(0.0).cwiseSqrt() / kTwoPi;
-  return "; shapes and frequencies by Rayleigh-Ritz with the node masses over the span of "
-         "the kept modes (lowest " +
-         text(basis.frequencies_hz(0)) + " Hz; " + text(file_hz) + " Hz with " + mass + ")";
 }
 
 // Kaa = X^T K X over a solid mesh's translations, then Rayleigh-Ritz.
